@@ -16,11 +16,11 @@ import pytest
 from dask.distributed import Client, LocalCluster
 from helpers import COARSE_TASK
 
-from baseplace.cli import main, runs
-from baseplace.cli.runs.remote import DASK_CHUNK, LOCAL_CHUNK, ReadAhead, Remote
-from baseplace.distributed import evaluate_on_dask
-from baseplace.evaluate import DEFAULT_CHUNK as EVAL_CHUNK
-from baseplace.evaluate import evaluate, make_objective
+from baseplace import study
+from baseplace.cli import main
+from baseplace.distributed import TASK_CHUNKS, evaluate_on_dask
+from baseplace.evaluate import chunk_bases, evaluate, make_objective
+from baseplace.study import ReadAhead, Remote, sweep_chunk
 from baseplace.io.taskfile import load_task_file
 from baseplace.search import run_search
 
@@ -97,13 +97,16 @@ def test_repeated_sweeps_on_one_client(scheduler: str, coarse: Path) -> None:
             np.testing.assert_array_equal(ev.cost, expected)
 
 
-def test_task_and_round_sizes_keep_the_evaluators_chunks() -> None:
-    for chunk_size, threads in [(1, 1), (3000, 2), (DASK_CHUNK, 7), (DASK_CHUNK, 64)]:
-        remote = Remote(client=None, address="", threads=threads, chunk_size=chunk_size)
-        assert remote.task_size >= chunk_size and remote.task_size % EVAL_CHUNK == 0
-        assert remote.block % remote.task_size == 0 and remote.block % LOCAL_CHUNK == 0
-        assert remote.block >= remote.task_size * threads
-    assert DASK_CHUNK >= 20_000
+def test_task_and_round_sizes_keep_the_evaluators_chunks(coarse: Path) -> None:
+    problem = load_task_file(coarse).problem
+    unit = chunk_bases(problem.robot, problem.task)
+    for task_chunks, threads in [(1, 1), (3, 2), (TASK_CHUNKS, 7), (TASK_CHUNKS, 64)]:
+        remote = Remote(client=None, address="", threads=threads, task_chunks=task_chunks)
+        task_size, block = remote.task_size(problem), remote.block(problem)
+        assert task_size == task_chunks * unit
+        assert block % task_size == 0 and block % sweep_chunk(problem) == 0
+        assert block >= task_size * threads
+    assert TASK_CHUNKS * unit >= 20_000  # a Dask task is worth its scheduling
 
 
 def test_multi_round_passes_equal_the_local_ones(scheduler: str, tmp_path: Path) -> None:
@@ -113,13 +116,14 @@ def test_multi_round_passes_equal_the_local_ones(scheduler: str, tmp_path: Path)
     path.write_text(COARSE.replace("0.1:1", "0.02:1"))
     tf = load_task_file(path)
     with Client(scheduler) as client:
-        remote = Remote(client=client, address=scheduler, threads=1, chunk_size=1)
-        assert tf.space.size > remote.block
-        here, there = runs.cost_maps(tf, tf.criterion), runs.cost_maps(tf, tf.criterion, remote=remote)
+        remote = Remote(client=client, address=scheduler, threads=1, task_chunks=1)
+        problem = tf.problem
+        assert tf.space.size > remote.block(problem)
+        here, there = study.cost_maps(problem), study.cost_maps(problem, remote=remote)
         for name in ("feasible", "reason", "index_ed", "energy_j", "absolute_work_j", "critic_torque_nm"):
             np.testing.assert_array_equal(getattr(there, name), getattr(here, name), err_msg=name)
-        a = runs.run_method(tf, "grid", tf.criterion)
-        b = runs.run_method(tf, "grid", tf.criterion, remote=remote)
+        a = study.run_method(problem, "grid")
+        b = study.run_method(problem, "grid", remote=remote)
     np.testing.assert_array_equal(b.result.cost_map, a.result.cost_map)
     np.testing.assert_array_equal(b.result.history, a.result.history)
     np.testing.assert_array_equal(b.result.best_base, a.result.best_base)

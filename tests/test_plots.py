@@ -121,7 +121,7 @@ def test_torque_profile_follows_each_moves_payload() -> None:
     """The static torque at a pick (loaded) and at the following rest (empty) differ by the
     payload's gravity moment: the figure must not plot every move loaded."""
     import baseplace as bp
-    from baseplace.cli.runs.figure_data import torque_profile
+    from baseplace.study import torque_profile
     from baseplace.evaluate import evaluate
 
     arm = bp.load_robot("paper-arm")

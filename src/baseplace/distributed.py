@@ -20,12 +20,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .evaluate import Evaluation, evaluate
+from .evaluate import Evaluation, chunk_bases, evaluate
 from .kernels.chain import FloatArray
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
 
-DEFAULT_DASK_CHUNK = 50_000  # bases per Dask task: a few seconds of work, a few hundred MB at most
+#: Evaluator chunks (:func:`~baseplace.evaluate.chunk_bases`) per Dask task: a second or more of
+#: work, enough to amortise a task's scheduling and transfer.
+TASK_CHUNKS = 10
+
+
+def task_bases(robot: RobotModel, task: Task) -> int:
+    """Bases per Dask task: :data:`TASK_CHUNKS` whole chunks of the evaluator."""
+    return TASK_CHUNKS * chunk_bases(robot, task)
 
 
 def evaluate_on_dask(
@@ -35,7 +42,7 @@ def evaluate_on_dask(
     criterion: Criterion | None = None,
     *,
     client: Any = None,
-    chunk_size: int = DEFAULT_DASK_CHUNK,
+    chunk_size: int | None = None,
     **options: int,
 ) -> Evaluation:
     """:func:`~baseplace.evaluate.evaluate`, with chunks of bases run as Dask tasks.
@@ -46,8 +53,8 @@ def evaluate_on_dask(
         As for :func:`~baseplace.evaluate.evaluate`; ``bases`` has shape (N, 3) or (N, 4).
     client : dask.distributed.Client, optional
         Where to run; Dask's default scheduler when None.
-    chunk_size : int
-        Bases per Dask task.
+    chunk_size : int, optional
+        Bases per Dask task; :func:`task_bases` by default.
     **options
         Passed to :func:`~baseplace.evaluate.evaluate` (``n_nodes``, ``chunk_size`` inside a task is
         the evaluator's own memory bound).
@@ -60,6 +67,8 @@ def evaluate_on_dask(
     import dask
 
     base_arr = np.asarray(bases, dtype=float)
+    if chunk_size is None:
+        chunk_size = task_bases(robot, task)
     if chunk_size < 1:
         raise ValueError("chunk_size must be at least 1")
     chunks = [base_arr[i : i + chunk_size] for i in range(0, len(base_arr), chunk_size)]
@@ -86,7 +95,7 @@ def dask_objective(
     criterion: Criterion | None = None,
     *,
     client: Any = None,
-    chunk_size: int = DEFAULT_DASK_CHUNK,
+    chunk_size: int | None = None,
 ) -> Callable[[FloatArray], FloatArray]:
     """A batched cost function ``bases (N, d) -> cost (N,)`` whose batches run on Dask.
 

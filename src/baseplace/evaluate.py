@@ -21,11 +21,32 @@ from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
 from .kernels.spatial import rot_z, wrap_angle
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor, sample_pieces
-from .model.ik import NumericIK, carry_turns
+from .model.ik import carry_turns
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
 
-DEFAULT_CHUNK = 2048  # bases per chunk: bounds memory at roughly 100 MB for a 6-joint arm
+#: Trajectory samples (bases x configurations x quadrature nodes of every move) the evaluator
+#: holds at once; with the arrays of a 6-joint arm about 100 MB. This is 2,048 bases of a one-move
+#: cubic task on the paper's arm (4 configurations, 33 nodes).
+CHUNK_SAMPLES = 270_336
+
+
+def configurations(robot: RobotModel, task: Task) -> tuple[str, ...]:
+    """The IK configurations a task is evaluated on: all of the robot's for ``auto``, else one."""
+    return tuple(robot.ik.labels) if task.configuration == "auto" else (task.configuration,)
+
+
+def chunk_bases(robot: RobotModel, task: Task) -> int:
+    """Bases per chunk of the evaluator: as many as hold :data:`CHUNK_SAMPLES` samples.
+
+    The one chunk policy: a pass over many bases (a sweep, a Dask task) goes in whole chunks of
+    this size, so that every base is evaluated beside the same others and gives the same bits.
+    It counts every configuration of the robot, whichever the task keeps, so that a pass per
+    configuration (the cost maps) chunks as the ``auto`` pass does.
+    """
+    nodes = QUADRATURE_NODES[task.profile] * (len(breakpoints(task.profile)) - 1)
+    per_base = len(robot.ik.labels) * len(task.moves) * nodes
+    return max(1, CHUNK_SAMPLES // per_base)
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,7 +165,7 @@ def evaluate(
     criterion: Criterion | None = None,
     *,
     n_nodes: int | None = None,
-    chunk_size: int = DEFAULT_CHUNK,
+    chunk_size: int | None = None,
 ) -> Evaluation:
     """Evaluate a task at many base placements.
 
@@ -160,8 +181,9 @@ def evaluate(
     n_nodes : int, optional
         Chebyshev–Lobatto nodes per smooth piece of each move; by default
         :data:`~baseplace.kernels.trajectories.QUADRATURE_NODES` for the task's profile.
-    chunk_size : int
-        Bases evaluated together; memory grows linearly with it.
+    chunk_size : int, optional
+        Bases evaluated together; memory grows linearly with it. By default
+        :func:`chunk_bases`.
 
     Returns
     -------
@@ -184,9 +206,8 @@ def evaluate(
         critic,
         chebyshev_rule(n_nodes or QUADRATURE_NODES[task.profile]),
     )
-    parts = [
-        setup.chunk(base_arr[i : i + chunk_size]) for i in range(0, max(len(base_arr), 1), max(chunk_size, 1))
-    ]
+    step = max(chunk_bases(robot, task) if chunk_size is None else chunk_size, 1)
+    parts = [setup.chunk(base_arr[i : i + step]) for i in range(0, max(len(base_arr), 1), step)]
     fields = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
     return Evaluation(
         bases=base_arr,
@@ -220,10 +241,7 @@ class _Setup:
 
     @property
     def labels(self) -> tuple[str, ...]:
-        labels = tuple(self.robot.ik.labels)
-        if self.task.configuration != "auto":
-            return (self.task.configuration,)
-        return labels
+        return configurations(self.robot, self.task)
 
     def chunk(self, bases: FloatArray) -> dict[str, np.ndarray]:
         """Every :class:`Evaluation` array for one chunk of bases (N, d)."""
@@ -244,13 +262,7 @@ class _Setup:
         energy, index_ed = energy_and_index(joint_energy[..., ej])
         critic_torque = peak[..., self.critic_joint]
         pacs_t = pacs_t_cost(energy, critic_torque, self.criterion.gamma)
-        cost = {
-            "index-ed": index_ed,
-            "energy": energy,
-            "absolute-work": energy,
-            "pacs-t": pacs_t,
-            "peak-torque": critic_torque,
-        }[self.criterion.kind]
+        cost = self.criterion.cost(index_ed, energy, critic_torque)
 
         # rated limits, in checking order, after reach and position ranges
         speed_ratio = peak_rate / robot.velocity_limits
@@ -339,7 +351,7 @@ class _Setup:
         targets = np.stack([p for m in task.moves for p in (m.start, m.goal)])  # (2M, 3 | 4, 4)
         local = _to_base_frame(targets, bases)  # (N, 2M, ...)
         configuration = None if task.configuration == "auto" else task.configuration
-        if isinstance(robot.ik, NumericIK):
+        if robot.ik.is_numeric:
             # continue every configuration from the previous point, so a branch stays a branch
             first = robot.inverse_kinematics(local[:, 0], configuration)
             results = [first]

@@ -13,9 +13,10 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from ..io.taskfile import METHODS, TaskFileError
+from ..io.taskfile import TaskFileError
 from ..model.task import CRITERIA
-from .runs import DEFAULT_MAX_GRID, InputError
+from ..search import METHODS
+from ..study import DEFAULT_MAX_GRID, InputError
 
 __all__ = ["main", "build_parser"]
 
@@ -164,7 +165,9 @@ def build_parser() -> argparse.ArgumentParser:
         "solve", parents=[common], help="search for the best base and compare it with the human base"
     )
     p.add_argument("task", help="task file (YAML)")
-    p.add_argument("--method", choices=METHODS, help="search method (default: the task file's, else pacs)")
+    p.add_argument(
+        "--method", choices=list(METHODS), help="search method (default: the task file's, else pacs)"
+    )
     p.add_argument("--seed", type=_seed, help="random seed (default: the task file's, else 0)")
     p.add_argument(
         "--budget", type=_positive_int, help="distinct evaluations (PACS: 500 = 100 iterations x 5 ants)"

@@ -18,6 +18,9 @@ PRISMATIC = 1
 
 FloatArray = NDArray[np.float64]
 
+#: Gravitational acceleration of an upright base, in its frame [m/s^2]: 9.81 along -z.
+GRAVITY_M_S2 = (0.0, 0.0, -9.81)
+
 
 @dataclass(frozen=True, eq=False)
 class Chain:
@@ -46,7 +49,7 @@ class Chain:
     tool_rotation, tool_translation : ndarray, shapes (3, 3) and (3,)
         Tool (end-effector) frame in the last body's frame.
     gravity : ndarray, shape (3,)
-        Gravitational acceleration in the base frame [m/s^2]; ``(0, 0, -9.81)`` for an upright base.
+        Gravitational acceleration in the base frame [m/s^2]; ``GRAVITY_M_S2`` for an upright base.
     """
 
     joint_rotation: FloatArray
@@ -59,7 +62,7 @@ class Chain:
     armature: FloatArray = field(default_factory=lambda: np.zeros(0))
     tool_rotation: FloatArray = field(default_factory=lambda: np.eye(3))
     tool_translation: FloatArray = field(default_factory=lambda: np.zeros(3))
-    gravity: FloatArray = field(default_factory=lambda: np.array([0.0, 0.0, -9.81]))
+    gravity: FloatArray = field(default_factory=lambda: np.array(GRAVITY_M_S2))
 
     def __post_init__(self) -> None:
         n = len(self.joint_type)

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .chain import PRISMATIC, REVOLUTE, Chain, FloatArray
+from .chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from .spatial import rot_x
 
 MODIFIED = "modified"
@@ -35,7 +35,7 @@ def chain_from_dh(
     joint_types: Sequence[str] | None = None,
     tool_rotation: ArrayLike | None = None,
     tool_translation: ArrayLike | None = None,
-    gravity: ArrayLike = (0.0, 0.0, -9.81),
+    gravity: ArrayLike = GRAVITY_M_S2,
 ) -> Chain:
     """Build a chain from a DH table and per-link inertial data given in the DH link frames.
 

@@ -24,7 +24,23 @@ def is_pose(targets: NDArray[np.float64]) -> bool:
 
 
 class IKSolver(Protocol):
-    """What a robot's inverse-kinematics solver provides."""
+    """What a robot's inverse-kinematics solver provides.
+
+    Callers ask a solver what it can do (:attr:`is_numeric`, :attr:`accepts_poses`) rather than
+    test its type.
+    """
+
+    @property
+    def is_numeric(self) -> bool:
+        """True for an iterative solver: along a move, each configuration is continued from the
+        previous point's solution (``near``), so that a branch stays a branch."""
+        ...
+
+    @property
+    def accepts_poses(self) -> bool:
+        """False for a solver that places one point of the arm only (the paper arm's wrist
+        centre): it takes no tool poses and no tool offset."""
+        ...
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -52,6 +68,14 @@ class WristPointIK:
     upper_arm: float
     forearm: float
     labels: tuple[str, ...] = WRIST_BRANCHES
+
+    @property
+    def is_numeric(self) -> bool:
+        return False
+
+    @property
+    def accepts_poses(self) -> bool:
+        return False
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
@@ -83,6 +107,14 @@ class NumericIK:
     @property
     def labels(self) -> tuple[str, ...]:
         return tuple(f"solution-{i}" for i in range(self.max_solutions))
+
+    @property
+    def is_numeric(self) -> bool:
+        return True
+
+    @property
+    def accepts_poses(self) -> bool:
+        return True
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None

@@ -100,6 +100,14 @@ class SphericalWristIK:
     point_rotation: tuple[tuple[float, ...], ...] = TOOL_DOWN
     labels: tuple[str, ...] = LABELS_8
 
+    @property
+    def is_numeric(self) -> bool:
+        return False
+
+    @property
+    def accepts_poses(self) -> bool:
+        return True
+
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
     ) -> tuple[FloatArray, NDArray[np.int64]]:
@@ -130,6 +138,14 @@ class URIK:
     d6: float
     point_rotation: tuple[tuple[float, ...], ...] = TOOL_DOWN
     labels: tuple[str, ...] = LABELS_8
+
+    @property
+    def is_numeric(self) -> bool:
+        return False
+
+    @property
+    def accepts_poses(self) -> bool:
+        return True
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None

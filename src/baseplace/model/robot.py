@@ -11,7 +11,7 @@ from ..kernels.chain import REVOLUTE, Chain, FloatArray, replace_arrays
 from ..kernels.dynamics import inverse_dynamics
 from ..kernels.kinematics import Kinematics, forward_kinematics
 from ..kernels.reasons import Reason
-from .ik import IKSolver, NumericIK, WristPointIK, fit_position_limits, is_pose
+from .ik import IKSolver, NumericIK, fit_position_limits, is_pose
 
 
 @dataclass(frozen=True)
@@ -130,7 +130,7 @@ class RobotModel:
         translation : array-like, shape (3,)
             The tool centre point in the current tool frame [m].
         """
-        if isinstance(self.ik, WristPointIK):
+        if not self.ik.accepts_poses:
             raise ValueError(f"{self.name} places its wrist centre and takes no tool offset")
         r = np.asarray(rotation, dtype=float)
         p = np.asarray(translation, dtype=float)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ..kernels.criteria import pacs_t_cost
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
 CRITERIA = ("index-ed", "energy", "pacs-t", "absolute-work", "peak-torque")
@@ -104,38 +106,92 @@ class Criterion:
     kind : str
         ``"index-ed"`` (the norm of the energy-joint energies, PACS), ``"energy"`` (their sum,
         Eq. 5), ``"pacs-t"`` (energy times peak critic torque to the power ``gamma``),
-        ``"absolute-work"`` (energy with ``energy="absolute"``) or ``"peak-torque"`` (peak
+        ``"absolute-work"`` (the energy with ``energy="absolute"``) or ``"peak-torque"`` (peak
         absolute torque of the critic joint).
     gamma : float
         PACS-T exponent.
-    energy : {"signed", "absolute"}
+    energy : {"signed", "absolute"}, optional
         Per-joint energy: the paper's |signed work| per move, or the work a drive without
-        regeneration spends, the integral of |tau q'|.
+        regeneration spends, the integral of |tau q'|. By default ``"absolute"`` for
+        ``"absolute-work"`` (the only mode it accepts) and ``"signed"`` for every other kind.
     energy_joints : tuple of int, optional
         Zero-based joints that enter energy and index-ed; the robot's default when empty.
     critic_joint : int, optional
         Zero-based joint for PACS-T and peak-torque; the robot's default when None.
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind or energy mode, a non-finite gamma, or ``"absolute-work"`` with
+        ``energy="signed"``.
     """
 
     kind: str = "index-ed"
     gamma: float = 1.0
-    energy: str = "signed"
+    energy: str | None = None
     energy_joints: tuple[int, ...] = field(default_factory=tuple)
     critic_joint: int | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in CRITERIA:
             raise ValueError(f"criterion must be one of {', '.join(CRITERIA)}, got {self.kind!r}")
+        if self.energy is None:
+            object.__setattr__(self, "energy", "absolute" if self.kind == "absolute-work" else "signed")
         if self.energy not in ENERGY_MODES:
             raise ValueError(f"energy must be 'signed' or 'absolute', got {self.energy!r}")
+        if self.kind == "absolute-work" and self.energy != "absolute":
+            raise ValueError("absolute-work counts the absolute work: it cannot take energy='signed'")
         if not np.isfinite(self.gamma):
             raise ValueError("gamma must be finite")
         object.__setattr__(self, "energy_joints", tuple(int(j) for j in self.energy_joints))
-        if self.kind == "absolute-work":
-            object.__setattr__(self, "energy", "absolute")
 
     @property
     def label(self) -> str:
         if self.kind == "pacs-t":
             return f"PACS-T (gamma={self.gamma:g})"
         return self.kind
+
+    @property
+    def unit(self) -> str:
+        """The cost's unit, e.g. ``"J"`` or ``"J (N m)^2"``."""
+        if self.kind == "peak-torque":
+            return "N m"
+        if self.kind == "pacs-t" and self.gamma != 0:
+            return f"J (N m)^{self.gamma:g}"
+        return "J"
+
+    def with_kind(self, kind: str, gamma: float | None = None) -> Criterion:
+        """The same joints and energy mode under another kind (and gamma).
+
+        Moving to ``"absolute-work"`` switches the energy to absolute; moving away from it keeps
+        the absolute energy (an index-ed of absolute work).
+        """
+        energy = "absolute" if kind == "absolute-work" else self.energy
+        return replace(self, kind=kind, energy=energy, gamma=self.gamma if gamma is None else float(gamma))
+
+    def cost(
+        self, index_ed: ArrayLike, energy_j: ArrayLike, critic_torque_nm: ArrayLike
+    ) -> NDArray[np.float64]:
+        """This criterion's cost from the criteria of an evaluation: the one formula for every caller.
+
+        Parameters
+        ----------
+        index_ed, energy_j : array-like, shape (...)
+            Index-ed and energy E_t [J] under this criterion's energy mode and joints (for
+            ``"absolute-work"`` the energy is the absolute work).
+        critic_torque_nm : array-like, shape (...)
+            Peak |torque| of the critic joint [N m].
+
+        Returns
+        -------
+        cost : ndarray, shape (...)
+            Index-ed, E_t, the PACS-T cost or the critic torque; NaN where an input is NaN.
+        """
+        if self.kind == "index-ed":
+            return np.asarray(index_ed, dtype=float)
+        if self.kind in ("energy", "absolute-work"):
+            return np.asarray(energy_j, dtype=float)
+        if self.kind == "peak-torque":
+            return np.asarray(critic_torque_nm, dtype=float)
+        with np.errstate(invalid="ignore", over="ignore"):
+            return pacs_t_cost(energy_j, critic_torque_nm, self.gamma)

@@ -8,35 +8,14 @@ import numpy as np
 from cmaes import CMA
 from numpy.typing import ArrayLike, NDArray
 
-from .base import CachedObjective, Callback, Objective, SearchResult, check_budget, drive, make_rng
+from .continuous import free_dimensions, index_bounds, penalised, to_indices
+from .objective import CachedObjective, Objective
+from .result import Callback, SearchResult
 from .space import SearchSpace
-
-#: What CMA-ES is told for an infeasible base: worse than any real cost, and finite.
-PENALTY = 1e100
+from .strategy import Strategy, check_budget, drive, make_rng
 
 
-def to_indices(x: NDArray[np.float64], space: SearchSpace, free: list[int]) -> NDArray[np.intp]:
-    """Round continuous index coordinates of the free dimensions onto the grid.
-
-    Parameters
-    ----------
-    x : ndarray, shape (N, len(free))
-        Continuous index coordinates, ``[-0.5, n_i - 0.5]`` per free dimension.
-    space : SearchSpace
-    free : list of int
-        The coordinates with more than one value; the others stay at index 0.
-
-    Returns
-    -------
-    indices : ndarray of int, shape (N, d)
-    """
-    idx = np.zeros((len(x), space.dims), dtype=np.intp)
-    top = np.array(space.shape)[free] - 1
-    idx[:, free] = np.clip(np.rint(x), 0, top).astype(np.intp)
-    return idx
-
-
-class CMASearch:
+class CMASearch(Strategy):
     """Ask/tell state: CMA-ES with restarts from a random mean when it stops or stalls."""
 
     def __init__(
@@ -50,10 +29,9 @@ class CMASearch:
         patience: int,
     ):
         self.space, self.cache, self.rng = space, cache, rng
-        self.free = [i for i, n in enumerate(space.shape) if n > 1]
+        self.free = free_dimensions(space)
         self.sigma0, self.population_size, self.patience = sigma0, population_size, patience
-        n = np.array(space.shape, dtype=float)[self.free]
-        self.bounds = np.stack([np.full(n.size, -0.5), n - 0.5], axis=1)
+        self.bounds = index_bounds(space, self.free)
         start = space.centre_indices() if initial is None else space.nearest_indices(initial)
         self.restarts = 0
         self.stalled = 0
@@ -87,7 +65,7 @@ class CMASearch:
         if not self.free:
             return
         before = self._evaluations_before
-        values = np.where(np.isfinite(costs), costs, PENALTY)
+        values = penalised(costs)
         self.cma.tell(list(zip(self._xs, values.tolist(), strict=True)))
         self.stalled = self.stalled + 1 if self.cache.evaluations == before else 0
         if self.cma.should_stop() or self.stalled >= self.patience:
@@ -95,9 +73,6 @@ class CMASearch:
             self.cma = self._new(mean)
             self.restarts += 1
             self.stalled = 0
-
-    def best(self) -> tuple[float, int] | None:
-        return None
 
     def status(self) -> str:
         return f"{self.restarts} restarts" if self.restarts else ""
@@ -107,7 +82,7 @@ def run(
     objective: Objective,
     space: SearchSpace,
     *,
-    budget: int | None = 500,
+    budget: int | None = None,
     seed: int | None = 0,
     callback: Callback | None = None,
     initial: ArrayLike | None = None,
@@ -124,7 +99,7 @@ def run(
         ``objective(bases (N, d)) -> costs (N,)``.
     space : SearchSpace
     budget : int, optional
-        Distinct evaluations (default 500); repeats of a rounded point are free.
+        Distinct evaluations (default :data:`~.strategy.DEFAULT_BUDGET`); repeats of a rounded point are free.
     seed : int, optional
         Seeds ``np.random.default_rng``, which seeds every CMA-ES (re)start.
     callback : callable, optional

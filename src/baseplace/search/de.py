@@ -9,26 +9,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import differential_evolution
 
-from .base import (
-    STOPPED_BY_CALLBACK,
-    CachedObjective,
-    Callback,
-    Objective,
-    SearchResult,
-    best_fields,
-    call_back,
-    check_budget,
-    make_rng,
-)
-from .cma import PENALTY, to_indices
+from .continuous import free_dimensions, index_bounds, penalised, to_indices
+from .objective import CachedObjective, Objective
+from .result import STOPPED_BY_CALLBACK, Callback, SearchResult, build_result, call_back
 from .space import SearchSpace
+from .strategy import check_budget, make_rng
 
 
 def run(
     objective: Objective,
     space: SearchSpace,
     *,
-    budget: int | None = 500,
+    budget: int | None = None,
     seed: int | None = 0,
     callback: Callback | None = None,
     initial: ArrayLike | None = None,
@@ -52,7 +44,7 @@ def run(
         ``objective(bases (N, d)) -> costs (N,)``.
     space : SearchSpace
     budget : int, optional
-        Distinct evaluations (default 500).
+        Distinct evaluations (default :data:`~.strategy.DEFAULT_BUDGET`).
     seed : int, optional
         Seeds ``np.random.default_rng``, passed to scipy as ``rng``.
     callback : callable, optional
@@ -72,36 +64,35 @@ def run(
     budget = check_budget(budget)
     rng = make_rng(seed)
     cache = CachedObjective(objective, space, budget)
-    free = [i for i, n in enumerate(space.shape) if n > 1]
+    free = free_dimensions(space)
     history: list[float] = []
     state: dict[str, Any] = {"stopped": False, "runs": 0}
 
-    def current(message: str, success: bool) -> SearchResult:
-        return SearchResult(
-            **best_fields(space, cache.best_cost, cache.best_flat),
-            evaluations=cache.evaluations,
-            wall_s=time.perf_counter() - t0,
-            history=np.array(history, dtype=float),
-            trace=space.bases(cache.evaluated_indices()),
+    def current(message: str, success: bool | None = None) -> SearchResult:
+        return build_result(
+            space,
+            cache.best_cost,
+            cache.best_flat,
             method="de",
+            seed=seed,
+            started_s=t0,
+            history=history,
+            trace=space.bases(cache.evaluated_indices()),
+            evaluations=cache.evaluations,
+            objective_calls=cache.calls,
             message=message,
             success=success,
-            seed=seed,
-            iterations=len(history),
-            objective_calls=cache.calls,
             info={"runs": state["runs"]},
         )
 
     if not free:
         cache(np.zeros((1, space.dims), dtype=np.intp))
         history.append(cache.best_cost)
-        found = bool(np.isfinite(cache.best_cost))
-        return current("a single grid point", found)
+        return current("a single grid point")
 
     def cost(x: NDArray[np.float64]) -> NDArray[np.float64]:
         pts = to_indices(np.atleast_2d(x.T), space, free)  # x has shape (n_free, S)
-        c = cache(pts)
-        return np.where(np.isfinite(c), c, PENALTY)
+        return penalised(cache(pts))
 
     def de_callback(intermediate_result: Any) -> bool:
         history.append(cache.best_cost)
@@ -111,8 +102,7 @@ def run(
         state["stopped"] = stop
         return stop
 
-    n = np.array(space.shape, dtype=float)[free]
-    bounds = list(zip(np.full(n.size, -0.5), n - 0.5, strict=True))
+    bounds = [tuple(b) for b in index_bounds(space, free)]
     x0 = None if initial is None else space.nearest_indices(initial)[free].astype(float)
     while not (cache.exhausted or state["stopped"]) and state["runs"] <= max_restarts:
         before = cache.evaluations
@@ -136,13 +126,8 @@ def run(
         state["runs"] += 1
         if cache.evaluations == before or cache.remaining == 0:
             break
-    found = bool(np.isfinite(cache.best_cost))
     if state["stopped"]:
         return current(STOPPED_BY_CALLBACK, False)
     if cache.exhausted or cache.remaining == 0:
-        message = f"budget of {budget} distinct evaluations spent"
-    else:
-        message = f"{state['runs']} differential evolution runs converged"
-    if not found:
-        message += "; no feasible base was found"
-    return current(message, found)
+        return current(f"budget of {budget} distinct evaluations spent")
+    return current(f"{state['runs']} differential evolution runs converged")

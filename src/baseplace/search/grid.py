@@ -7,16 +7,9 @@ import time
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .base import (
-    STOPPED_BY_CALLBACK,
-    Callback,
-    Objective,
-    SearchResult,
-    best_fields,
-    call_back,
-    sanitize_costs,
-)
-from .space import SearchSpace
+from .objective import Objective, sanitize_costs
+from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult, build_result, call_back
+from .space import SWEEP_CHUNK, SearchSpace
 
 #: Largest grid the exhaustive search accepts by default.
 MAX_POINTS = 5_000_000
@@ -30,7 +23,7 @@ def run(
     seed: int | None = None,
     callback: Callback | None = None,
     initial: ArrayLike | None = None,
-    chunk: int = 8192,
+    chunk: int = SWEEP_CHUNK,
     max_points: int = MAX_POINTS,
 ) -> SearchResult:
     """Evaluate every grid point and return the global optimum and the cost map.
@@ -62,14 +55,16 @@ def run(
     del initial
     t0 = time.perf_counter()
     if space.size > max_points:
-        raise ValueError(
+        raise ParameterError(
+            "max_points",
             f"the grid has {space.size} points, more than max_points={max_points}; "
-            "coarsen it or raise max_points"
+            "coarsen it or raise max_points",
         )
     if budget is not None and budget < space.size:
-        raise ValueError(
+        raise ParameterError(
+            "budget",
             f"the exhaustive search needs {space.size} evaluations, more than the budget of "
-            f"{budget}; pass budget=None"
+            f"{budget}; pass budget=None",
         )
     flat_costs = np.full(space.size, np.nan)
     history: list[float] = []
@@ -78,19 +73,20 @@ def run(
     best_cost, best_flat = np.inf, -1
     stopped = False
 
-    def result(message: str, success: bool) -> SearchResult:
-        return SearchResult(
-            **best_fields(space, best_cost, best_flat),
-            evaluations=done,
-            wall_s=time.perf_counter() - t0,
-            history=np.array(history),
-            trace=np.zeros((0, space.dims)),
+    def result(message: str, success: bool | None = None) -> SearchResult:
+        return build_result(
+            space,
+            best_cost,
+            best_flat,
             method="grid",
+            seed=seed,
+            started_s=t0,
+            history=history,
+            trace=np.zeros((0, space.dims)),
+            evaluations=done,
+            objective_calls=calls,
             message=message,
             success=success,
-            seed=seed,
-            iterations=len(history),
-            objective_calls=calls,
             cost_map=flat_costs.reshape(space.shape).copy(),
         )
 
@@ -106,11 +102,6 @@ def run(
         if call_back(callback, lambda: result("running", False)):
             stopped = done < space.size
             break
-    found = bool(np.isfinite(best_cost))
     if stopped:
-        message = f"{STOPPED_BY_CALLBACK} after {done} of {space.size} points"
-    else:
-        message = f"all {space.size} grid points evaluated"
-    if not found:
-        message += "; no feasible base was found"
-    return result(message, found and not stopped)
+        return result(f"{STOPPED_BY_CALLBACK} after {done} of {space.size} points", False)
+    return result(f"all {space.size} grid points evaluated")

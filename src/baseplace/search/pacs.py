@@ -1,9 +1,10 @@
 """PACS: the paper's ant colony search over discrete base coordinates (Figs. 3 and 4).
 
 PACS and PACS-T are the same algorithm; PACS-T only changes the objective (energy times peak
-critic torque to the power gamma), which the caller supplies. Conventions follow
-``paper-notes.md``: pheromone ``lambda0 = 1 / C0`` on every value, local update (Eq. 9) after
-every pick, global update (Eq. 6) on the best-so-far base's values with ``Delta = 1 / C_bs``.
+critic torque to the power gamma), which the caller supplies. The conventions are those of
+``docs/conventions.md``: pheromone ``lambda0 = 1 / C0`` on every value, local update (Eq. 9)
+after every pick, global update (Eq. 6) on the best-so-far base's values with
+``Delta = 1 / C_bs``.
 """
 
 from __future__ import annotations
@@ -14,14 +15,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .base import CachedObjective, Callback, Objective, SearchResult, check_budget, drive, make_rng
+from .objective import CachedObjective, Objective
+from .result import Callback, ParameterError, SearchResult
 from .space import SearchSpace
+from .strategy import Strategy, check_budget, drive, make_rng
 
 #: Costs below this fraction of the first feasible cost deposit pheromone as if they were this
 #: fraction: a zero cost (possible with signed energies) gives a large, finite pheromone.
 COST_FLOOR = 1e-12
 
-#: The paper's parameters (Section 5): MaxIt, n_a, q0, rho, xi.
+#: The paper's parameters (Section 5): MaxIt, n_a, q0, rho, xi (its "chi = 0.1" is xi).
 DEFAULTS: dict[str, float] = {
     "max_iterations": 100,
     "n_ants": 5,
@@ -68,7 +71,7 @@ def global_pheromone_update(
         Index of the best-so-far base's value of this coordinate.
     best_cost : float
         ``C_bs > 0``. The paper prints ``Delta = C_bs``; the Ant Colony System rule it adapts,
-        used here, deposits ``1 / C_bs`` (see paper-notes.md).
+        used here, deposits ``1 / C_bs`` (see docs/conventions.md).
     rho : float
         Global evaporation, ``0 <= rho <= 1``.
 
@@ -107,7 +110,7 @@ def select_value(tau: NDArray[np.float64], q0: float, rng: np.random.Generator) 
     return min(j, tau.size - 1)
 
 
-class PACS:
+class PACS(Strategy):
     """Ask/tell state of one PACS run (see :func:`run`)."""
 
     def __init__(
@@ -123,10 +126,10 @@ class PACS:
         xi: float,
     ):
         if int(n_ants) != n_ants or n_ants < 1:
-            raise ValueError(f"n_ants must be a positive integer, got {n_ants}")
+            raise ParameterError("n_ants", f"n_ants must be a positive integer, got {n_ants}")
         for name, value in (("q0", q0), ("rho", rho), ("xi", xi)):
             if not 0.0 <= value <= 1.0:
-                raise ValueError(f"{name} must lie in [0, 1], got {value}")
+                raise ParameterError(name, f"{name} must lie in [0, 1], got {value}")
         self.space, self.cache, self.rng = space, cache, rng
         self.n_ants, self.q0, self.rho, self.xi = int(n_ants), q0, rho, xi
         start = space.centre_indices() if initial is None else space.nearest_indices(initial)
@@ -216,10 +219,10 @@ def run(
     callback: Callback | None = None,
     initial: ArrayLike | None = None,
     max_iterations: int | None = None,
-    n_ants: int = 5,
-    q0: float = 0.7,
-    rho: float = 0.08,
-    xi: float = 0.1,
+    n_ants: int = int(DEFAULTS["n_ants"]),
+    q0: float = DEFAULTS["q0"],
+    rho: float = DEFAULTS["rho"],
+    xi: float = DEFAULTS["xi"],
     method: str = "pacs",
 ) -> SearchResult:
     """Search for the cheapest base with PACS (the paper's Fig. 3; Fig. 4 with a PACS-T objective).
@@ -232,7 +235,8 @@ def run(
         were that small, so pheromone stays finite.
     space : SearchSpace
     budget : int, optional
-        Ant evaluations; ``MaxIt = budget // n_ants`` (default 500, so MaxIt = 100). Distinct
+        Ant evaluations; ``MaxIt = budget // n_ants`` (default ``MaxIt * n_ants`` with the
+        paper's MaxIt of 100). Distinct
         evaluations, including the initial base's, never exceed it: repeats are free, and the
         run stops if the last iteration would need more new points than are left.
     seed : int, optional
@@ -246,7 +250,7 @@ def run(
     max_iterations : int, optional
         MaxIt; overrides ``budget // n_ants`` (the budget still caps distinct evaluations).
     n_ants, q0, rho, xi
-        n_a, q0, rho and xi of the paper (defaults 5, 0.7, 0.08, 0.1).
+        n_a, q0, rho and xi of the paper (defaults in :data:`DEFAULTS`: 5, 0.7, 0.08, 0.1).
     method : str
         Name recorded in the result (``"pacs-t"`` for the PACS-T alias).
 
@@ -261,7 +265,7 @@ def run(
     if max_iterations is None:
         max_iterations = budget // int(n_ants)
         if max_iterations < 1:
-            raise ValueError(f"budget {budget} is smaller than one iteration of {n_ants} ants")
+            raise ParameterError("budget", f"budget {budget} is smaller than one iteration of {n_ants} ants")
     rng = make_rng(seed)
     cache = CachedObjective(objective, space, budget)
     colony = PACS(space, cache, rng, initial, n_ants=n_ants, q0=q0, rho=rho, xi=xi)
@@ -273,7 +277,6 @@ def run(
         callback=callback,
         max_iterations=int(max_iterations),
         trace_asked=True,
-        info=colony.info,
         start=t0,
     )
 

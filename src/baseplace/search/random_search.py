@@ -7,11 +7,13 @@ import time
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .base import CachedObjective, Callback, Objective, SearchResult, check_budget, drive, make_rng
+from .objective import CachedObjective, Objective
+from .result import Callback, ParameterError, SearchResult
 from .space import SearchSpace
+from .strategy import Strategy, check_budget, drive, make_rng
 
 
-class RandomSearch:
+class RandomSearch(Strategy):
     """Ask/tell state: a seeded sample of distinct grid points, handed out in batches."""
 
     def __init__(
@@ -23,7 +25,7 @@ class RandomSearch:
         initial: ArrayLike | None = None,
     ):
         if batch < 1:
-            raise ValueError(f"batch must be positive, got {batch}")
+            raise ParameterError("batch", f"batch must be positive, got {batch}")
         self.space, self.batch = space, int(batch)
         n = min(int(n_points), space.size)
         order = rng.choice(space.size, size=n, replace=False).astype(np.int64)
@@ -38,21 +40,12 @@ class RandomSearch:
         self.next += flat.size
         return self.space.unravel(flat).reshape(-1, self.space.dims)
 
-    def tell(self, indices: NDArray[np.intp], costs: NDArray[np.float64]) -> None:
-        pass
-
-    def best(self) -> tuple[float, int] | None:
-        return None
-
-    def status(self) -> str:
-        return ""
-
 
 def run(
     objective: Objective,
     space: SearchSpace,
     *,
-    budget: int | None = 500,
+    budget: int | None = None,
     seed: int | None = 0,
     callback: Callback | None = None,
     initial: ArrayLike | None = None,
@@ -66,7 +59,7 @@ def run(
         ``objective(bases (N, d)) -> costs (N,)``.
     space : SearchSpace
     budget : int, optional
-        Distinct evaluations (default 500); at most ``space.size``.
+        Distinct evaluations (default :data:`~.strategy.DEFAULT_BUDGET`); at most ``space.size``.
     seed : int, optional
         Seed of ``np.random.default_rng``.
     callback : callable, optional

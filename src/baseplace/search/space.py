@@ -13,6 +13,10 @@ from numpy.typing import ArrayLike, NDArray
 #: The coordinates a base placement can search over, in this order.
 COORDINATES = ("x", "y", "z", "yaw")
 
+#: Grid points per objective call of a search that walks the whole grid (the exhaustive search):
+#: few enough calls that Python's overhead vanishes, each a progress step.
+SWEEP_CHUNK = 8192
+
 #: Largest number of values one text range may expand to.
 MAX_RANGE_VALUES = 10_000_000
 
@@ -243,7 +247,7 @@ class SearchSpace:
         f = np.asarray(flat, dtype=np.int64)
         return np.stack(np.unravel_index(f, self.shape), axis=-1).astype(np.intp)
 
-    def all_indices(self, chunk: int = 8192) -> Iterator[NDArray[np.intp]]:
+    def all_indices(self, chunk: int = SWEEP_CHUNK) -> Iterator[NDArray[np.intp]]:
         """Every grid point in C order (the last coordinate fastest), in chunks.
 
         Parameters

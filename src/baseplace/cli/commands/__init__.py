@@ -1,4 +1,5 @@
-"""One function per ``baseplace`` command: load, compute (``runs``), print (``reports``), draw."""
+"""One function per ``baseplace`` command: load, compute (:mod:`baseplace.study`), print
+(``reports``), draw."""
 
 from __future__ import annotations
 

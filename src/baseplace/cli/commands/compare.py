@@ -7,13 +7,20 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ... import reports
+from ... import reports, study
 from ...io.taskfile import TaskFile, TaskFileError, load_task_file, parse_task_text
-from ...model.task import Criterion
-from .. import runs
 from ..output import Progress, atomic_write_text
 from .figures import compare_figures
-from .shared import emit, files_text, make_progress, out_dir, task_line, task_summary, write_json
+from .shared import (
+    emit,
+    files_text,
+    make_progress,
+    out_dir,
+    search_settings,
+    task_line,
+    task_summary,
+    write_json,
+)
 
 DEMO_EXAMPLE = "example3.yaml"
 
@@ -24,7 +31,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None) -> int:
-    runs.check_reachable(tf, runs.with_kind(tf.criterion, "index-ed"))
+    problem = tf.problem
+    study.check_reachable(problem, tf.criterion.with_kind("index-ed"))
     current: list[Progress] = []
 
     def progress(label: str) -> Progress:
@@ -33,9 +41,9 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
         current.append(make_progress(args, label))
         return current[-1]
 
-    with runs.connect(getattr(args, "dask", None)) as remote:
-        comparison = runs.compare(
-            tf, seed=args.seed, budget=args.budget, max_grid=args.max_grid, progress=progress, remote=remote
+    with study.connect(getattr(args, "dask", None)) as remote:
+        comparison = study.compare(
+            problem, **search_settings(args, tf), max_grid=args.max_grid, progress=progress, remote=remote
         )
         if current:
             current[-1].done()
@@ -63,32 +71,39 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
     return 0
 
 
-def _compare_notes(tf: TaskFile, rows: list[dict[str, Any]], comparison: runs.Comparison) -> list[str]:
+def _compare_notes(tf: TaskFile, rows: list[dict[str, Any]], comparison: study.Comparison) -> list[str]:
     notes = []
-    human = rows[0]
+    human = comparison.human
     if not tf.human_given:
         notes.append("Human base: the search space's centre (the task file gives none).")
-    if not human["feasible"]:
-        human_ev = comparison.rows[0].evaluation
-        why = human_ev.reason_text(0, tf.robot.joint_names) if human_ev is not None else "not evaluated"
+    if not human.feasible:
+        why = human.evaluation.reason_text(0, tf.robot.joint_names) if human.evaluation else "not evaluated"
         notes.append(f"The human base is infeasible: {why}.")
-    searched = [r for r in rows[1:] if not r["strategy"].startswith("Optimum")]
-    if human["feasible"]:
+    searched = [r for r in comparison.rows if r.kind == study.SEARCH and r.feasible]
+    if human.feasible and human.evaluation is not None:
         verdicts = []
-        for r, row in zip(rows[1:], comparison.rows[1:], strict=True):
-            if r["strategy"].startswith("Optimum") or not r["feasible"]:
-                continue
-            own, at_human = _own_cost(row.criterion, r), _own_cost(row.criterion, human)
-            verdicts.append(f"{r['strategy']} {'yes' if own < at_human else 'NO'}")
+        for row in searched:
+            assert row.evaluation is not None
+            change = study.improvement(row.criterion, human.evaluation, row.evaluation)
+            verdicts.append(f"{row.strategy} {'yes' if change.beats_human else 'NO'}")
         notes.append("Beats the human base on its own criterion: " + "; ".join(verdicts) + ".")
-    pacs_t = [r for r in searched if r["strategy"].startswith("PACS-T") and r["feasible"]]
+    pacs_t = [r for r in searched if r.method == "pacs-t"]
     if len(pacs_t) >= 2:
-        torques = ", ".join(f"{r['critic_torque_nm']:.1f} ({r['strategy'].split(', ')[-1]})" for r in pacs_t)
+        torques = ", ".join(
+            f"{float(r.evaluation.critic_torque_nm[0]):.1f} (gamma={r.criterion.gamma:g})"
+            for r in pacs_t
+            if r.evaluation is not None
+        )
         notes.append(f"PACS-T max critic torque [N m]: {torques}.")
-    zero = [r for r in rows[1:] if r["feasible"] and r["energy_j"] is not None and r["energy_j"] < 1e-6]
+    zero = [
+        (row, record)
+        for row, record in zip(comparison.rows[1:], rows[1:], strict=True)
+        if row.feasible and record["energy_j"] is not None and record["energy_j"] < 1e-6
+    ]
     if zero:
+        row, record = zero[0]
         notes.append(
-            f"{zero[0]['strategy']} needs (almost) no net work at {reports.format_base(zero[0]['base'])}: "
+            f"{row.strategy} needs (almost) no net work at {reports.format_base(record['base'])}: "
             "signed work cancels when the joints end where they started (e.g. task points at equal "
             "height seen from a base on their bisector); criterion energy: absolute counts the work a "
             "drive really spends."
@@ -110,14 +125,7 @@ def _energy_note(tf: TaskFile) -> str:
         what = f"the work the drives spend, sum of the integral of |tau q'| over joints {names}"
     else:
         what = f"the paper's Eq. 5, sum of |signed work| over joints {names}"
-    return f"Energy is {what}; tau_critic is joint {critic + 1}'s torque; see paper-notes.md."
-
-
-def _own_cost(criterion: Criterion, row: dict[str, Any]) -> float:
-    """A row's cost under the criterion a strategy minimised (index-ed or PACS-T)."""
-    if criterion.kind == "pacs-t":
-        return float(row["energy_j"] * row["critic_torque_nm"] ** criterion.gamma)
-    return float(row["index_ed"])
+    return f"Energy is {what}; tau_critic is joint {critic + 1}'s torque; see docs/conventions.md."
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
@@ -128,6 +136,6 @@ def cmd_demo(args: argparse.Namespace) -> int:
         raise
     args.seed = None
     args.budget = None
-    args.max_grid = runs.DEFAULT_MAX_GRID
+    args.max_grid = study.DEFAULT_MAX_GRID
     out = out_dir(args, default="out/demo")
     return compare_and_report(args, tf, out)

@@ -7,10 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from ... import reports
+from ... import reports, study
 from ...io.taskfile import load_task_file
 from ...model.task import Criterion
-from .. import runs
 from ..output import atomic_save_npz
 from .figures import surface_figure
 from .shared import criterion_from_args, emit, files_text, make_progress, out_dir, task_line, task_summary
@@ -19,11 +18,12 @@ from .shared import criterion_from_args, emit, files_text, make_progress, out_di
 def cmd_map(args: argparse.Namespace) -> int:
     tf = load_task_file(args.task)
     criterion = criterion_from_args(args, tf)
-    runs.check_grid_size(tf, args.max_grid)
-    runs.check_reachable(tf, criterion)
-    with runs.connect(args.dask) as remote:
+    problem = tf.problem
+    study.check_grid_size(problem, args.max_grid)
+    study.check_reachable(problem, criterion)
+    with study.connect(args.dask) as remote:
         progress = make_progress(args, "exhaustive map")
-        maps = runs.cost_maps(tf, criterion, progress, remote=remote)
+        maps = study.cost_maps(problem, criterion, progress, remote=remote)
         progress.done()
     cost, choice = maps.cost(criterion)
     best_base, best_cost = maps.best(criterion)
@@ -51,7 +51,7 @@ def cmd_map(args: argparse.Namespace) -> int:
     markers = [("Human base", tf.human_base())]
     if np.all(np.isfinite(best_base)):
         markers.append(("Exhaustive optimum", best_base))
-    written += surface_figure(tf, maps, criterion, _cost_words(criterion), markers, out, "map")
+    written += surface_figure(tf, maps, criterion, cost_words(criterion), markers, out, "map")
     feasible_share = float(np.isfinite(cost).mean())
     document = {
         "task": task_summary(tf),
@@ -77,7 +77,8 @@ def cmd_map(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cost_words(criterion: Criterion) -> str:
+def cost_words(criterion: Criterion) -> str:
+    """A criterion's name and unit on an axis or a colour bar."""
     return {
         "index-ed": "index-ed [J]",
         "energy": "energy E_t [J]",

@@ -7,11 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from ... import reports
+from ... import reports, study
 from ...evaluate import Evaluation
 from ...io.taskfile import load_task_file
-from ...model.task import Criterion
-from .. import runs
+from ...search import METHODS
 from .figures import solve_figures
 from .shared import (
     criterion_from_args,
@@ -19,6 +18,7 @@ from .shared import (
     files_text,
     make_progress,
     out_dir,
+    search_settings,
     task_line,
     task_summary,
     write_json,
@@ -31,7 +31,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if base.size == 4:
         base[3] = np.deg2rad(base[3])
     criterion = criterion_from_args(args, tf)
-    ev = runs.evaluate_one(tf, base, criterion)
+    ev = tf.problem.evaluate(base, criterion)
     record = reports.evaluation_record(ev, 0, tf.robot)
     document = {"task": task_summary(tf), **record}
     written: list[str] = []
@@ -43,30 +43,30 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 def cmd_solve(args: argparse.Namespace) -> int:
     tf = load_task_file(args.task)
+    problem = tf.problem
     method = args.method or tf.method.name
     criterion = criterion_from_args(args, tf, method)
-    if method == "grid":
-        runs.check_grid_size(tf, args.max_grid)
+    if METHODS[method].exhaustive:
+        study.check_grid_size(problem, args.max_grid)
     elif args.dask is not None:
         why = f"only the exhaustive search runs on Dask: add --method grid (this run's is {method})"
-        raise runs.InputError("--dask", "", why)
-    runs.check_reachable(tf, criterion)
-    human = runs.evaluate_one(tf, tf.human_base(), criterion)
-    with runs.connect(args.dask) as remote:
-        progress = make_progress(args, runs.method_label(method, criterion))
-        result = runs.run_method(
-            tf,
+        raise study.InputError("--dask", "", why)
+    study.check_reachable(problem, criterion)
+    human = problem.evaluate(problem.human_base(), criterion)
+    with study.connect(args.dask) as remote:
+        progress = make_progress(args, study.method_label(method, criterion))
+        result = study.run_method(
+            problem,
             method,
             criterion,
-            seed=args.seed,
-            budget=args.budget,
+            **search_settings(args, tf),
             max_grid=args.max_grid,
             progress=progress,
             remote=remote,
         )
         progress.done()
     if result.evaluation is None:
-        raise runs.InputError(
+        raise study.InputError(
             str(tf.path),
             "search",
             f"{result.label} found no feasible base in {result.result.evaluations} evaluations "
@@ -99,20 +99,20 @@ def cmd_solve(args: argparse.Namespace) -> int:
                 ["Human base" + ("" if tf.human_given else " (search centre)"), "Best found"],
             ),
             "",
-            _improvement(criterion, human, result.evaluation),
+            _improvement(study.improvement(criterion, human, result.evaluation), human),
         ]
     )
     emit(args, {**document, "files": written}, text + files_text(written))
     return 0
 
 
-def _improvement(criterion: Criterion, human: Evaluation, best: Evaluation) -> str:
-    h, b = float(human.cost[0]), float(best.cost[0])
+def _improvement(change: study.Improvement, human: Evaluation) -> str:
+    label = change.criterion.label
+    h, b = change.human_cost, change.best_cost
     if not np.isfinite(h):
         return f"The human base is infeasible ({human.reason_text(0)}); the best base found costs {b:.6g}."
-    change = 100.0 * (h - b) / h
-    word = "lower" if change >= 0 else "higher"
-    return (
-        f"{criterion.label}: {b:.6g} at the best base vs {h:.6g} at the human base "
-        f"({abs(change):.1f}% {word})."
-    )
+    percent = change.saving_percent
+    if percent is None:  # a human base that costs nothing: no proportion to state
+        return f"{label}: {b:.6g} at the best base vs {h:.6g} at the human base."
+    word = "lower" if percent >= 0 else "higher"
+    return f"{label}: {b:.6g} at the best base vs {h:.6g} at the human base ({abs(percent):.1f}% {word})."

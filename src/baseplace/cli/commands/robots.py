@@ -7,7 +7,7 @@ import sys
 
 from ... import reports
 from ...model.registry import BUILTIN_ROBOTS, load_robot
-from .. import runs
+from ...study import InputError
 from ..output import atomic_write_text
 from .shared import emit
 
@@ -35,7 +35,7 @@ def cmd_robots(args: argparse.Namespace) -> int:
 
 def cmd_export_urdf(args: argparse.Namespace) -> int:
     if args.name not in BUILTIN_ROBOTS:
-        raise runs.InputError(
+        raise InputError(
             "export-urdf",
             "NAME",
             f"unknown robot {args.name!r}: expected one of {', '.join(sorted(BUILTIN_ROBOTS))}",
@@ -43,9 +43,7 @@ def cmd_export_urdf(args: argparse.Namespace) -> int:
     try:
         from ...io import urdf
     except ImportError:
-        raise runs.InputError(
-            "export-urdf", "", "URDF export is not available in this installation"
-        ) from None
+        raise InputError("export-urdf", "", "URDF export is not available in this installation") from None
     robot = load_robot(args.name)
     text = urdf.urdf_from_model(robot)
     as_file = text if text.endswith("\n") else text + "\n"

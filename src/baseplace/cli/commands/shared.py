@@ -9,7 +9,7 @@ from typing import Any
 from ... import reports
 from ...io.taskfile import TaskFile
 from ...model.task import Criterion
-from .. import runs
+from ...study import InputError
 from ..output import Progress, atomic_write_text
 
 
@@ -30,14 +30,36 @@ def out_dir(args: argparse.Namespace, default: str | None = None) -> Path | None
         return None
     path = Path(out)
     if path.exists() and not path.is_dir():
-        raise runs.InputError("--out", "", f"{out} exists and is not a folder")
+        raise InputError("--out", "", f"{out} exists and is not a folder")
     path.mkdir(parents=True, exist_ok=True)
     return path
 
 
 def criterion_from_args(args: argparse.Namespace, tf: TaskFile, method: str = "") -> Criterion:
-    """The criterion to minimise: the task file's, overridden by ``--criterion`` and ``--gamma``."""
-    return runs.criterion_for(tf, method, getattr(args, "criterion", None), getattr(args, "gamma", None))
+    """The criterion to minimise: the task file's, overridden by ``--criterion`` and ``--gamma``;
+    ``pacs-t`` for the PACS-T method or when a gamma is given."""
+    criterion = tf.criterion
+    kind: str | None = getattr(args, "criterion", None)
+    gamma: float | None = getattr(args, "gamma", None)
+    if kind is not None:
+        criterion = criterion.with_kind(kind)
+    if method == "pacs-t" or (gamma is not None and criterion.kind != "pacs-t"):
+        criterion = criterion.with_kind("pacs-t")
+    if gamma is not None:
+        criterion = criterion.with_kind(criterion.kind, gamma)
+    return criterion
+
+
+def search_settings(args: argparse.Namespace, tf: TaskFile) -> dict[str, Any]:
+    """Seed, budget and method parameters of a search: the task file's, ``--seed`` and
+    ``--budget`` taking precedence."""
+    seed = getattr(args, "seed", None)
+    budget = getattr(args, "budget", None)
+    return {
+        "seed": tf.method.seed if seed is None else seed,
+        "budget": tf.method.budget if budget is None else budget,
+        "params": tf.method.params,
+    }
 
 
 def task_summary(tf: TaskFile) -> dict[str, Any]:

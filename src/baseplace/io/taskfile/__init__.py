@@ -42,9 +42,9 @@ Fields (only ``robot``, ``moves`` and ``search`` are required; anything else is 
     ``{x, y, z, yaw}``: MATLAB ranges ``"start:step:stop"`` (both ends included) or numbers;
     ``yaw`` is optional and in degrees.
 ``method``
-    ``pacs`` (default), ``pacs-t``, ``grid``, ``random``, ``de``, ``cmaes``, or ``{name, seed,
-    budget, max_iterations, ants, q0, rho, xi}`` (the last five for PACS only; defaults are the
-    paper's MaxIt 100, n_a 5, q0 0.7, rho 0.08, xi 0.1).
+    A name of :data:`baseplace.search.METHODS` (``pacs`` by default), or ``{name, seed, budget,
+    max_iterations, ants, q0, rho, xi}`` (the last five for PACS only; their defaults are the
+    paper's, :data:`baseplace.search.pacs.DEFAULTS`).
 
 A minimal file::
 
@@ -69,8 +69,7 @@ from .build import SearchMethod, TaskFile
 from .errors import TaskFileError
 from .loading import load_task_file, parse_task_text
 from .schema import (
-    METHODS,
-    PACS_DEFAULTS,
+    PARAMETER_KEYS,
     CriterionSpec,
     DHRobotSpec,
     LimitsSpec,
@@ -82,8 +81,7 @@ from .schema import (
 )
 
 __all__ = [
-    "METHODS",
-    "PACS_DEFAULTS",
+    "PARAMETER_KEYS",
     "CriterionSpec",
     "DHRobotSpec",
     "LimitsSpec",

@@ -7,6 +7,7 @@ need more than one field (a table's row counts, a joint number against the robot
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -15,13 +16,22 @@ from numpy.typing import NDArray
 
 from ...kernels.dh import chain_from_dh
 from ...kernels.spatial import homogeneous, rpy_to_matrix
-from ...model.ik import WristPointIK
 from ...model.registry import BUILTIN_ROBOTS, load_robot
 from ...model.robot import RobotModel
 from ...model.task import Criterion, Move, Task
 from ...search.space import SearchSpace, parse_range
+from ...study import PlacementProblem
 from .errors import TaskFileError, describe_value
-from .schema import CriterionSpec, DHRobotSpec, LimitsSpec, MethodSpec, PoseSpec, TaskSpec, UrdfRobotSpec
+from .schema import (
+    PARAMETER_KEYS,
+    CriterionSpec,
+    DHRobotSpec,
+    LimitsSpec,
+    MethodSpec,
+    PoseSpec,
+    TaskSpec,
+    UrdfRobotSpec,
+)
 
 
 @dataclass(frozen=True)
@@ -31,12 +41,13 @@ class SearchMethod:
     Attributes
     ----------
     name : str
-        One of :data:`METHODS`.
+        One of :data:`baseplace.search.METHODS`.
     seed : int
     budget : int or None
         Distinct evaluations; the strategy's default when None.
     params : dict
-        Extra keywords (PACS: ``max_iterations``, ``n_ants``, ``q0``, ``rho``, ``xi``).
+        Method parameters by their search keyword (PACS: ``max_iterations``, ``n_ants``, ``q0``,
+        ``rho``, ``xi``).
     """
 
     name: str = "pacs"
@@ -80,11 +91,21 @@ class TaskFile:
     def name(self) -> str:
         return self.path.name
 
+    @cached_property
+    def problem(self) -> PlacementProblem:
+        """What the studies work on: robot, task, space, criterion and the human base."""
+        return PlacementProblem(
+            robot=self.robot,
+            task=self.task,
+            space=self.space,
+            criterion=self.criterion,
+            human=self.human if self.human_given else None,
+            source=str(self.path),
+        )
+
     def human_base(self) -> NDArray[np.float64]:
         """The human base in the search space's coordinates (yaw 0 added when the space has yaw)."""
-        base = np.zeros(self.space.dims)
-        base[: min(len(self.human), self.space.dims)] = self.human[: self.space.dims]
-        return base
+        return self.problem.human_base()
 
 
 def build_task_file(spec: TaskSpec, name: str, folder: Path) -> TaskFile:
@@ -114,7 +135,7 @@ def build_task_file(spec: TaskSpec, name: str, folder: Path) -> TaskFile:
         start = _target(m.start)
         goal = _target(m.goal)
         for end, target in (("start", start), ("goal", goal)):
-            if target.shape == (4, 4) and isinstance(robot.ik, WristPointIK):
+            if target.shape == (4, 4) and not robot.ik.accepts_poses:
                 raise TaskFileError(
                     name,
                     f"moves[{i}].{end}",
@@ -343,15 +364,7 @@ def _build_space(spec: dict[str, Any], name: str) -> SearchSpace:
 def _build_method(spec: str | MethodSpec) -> SearchMethod:
     if isinstance(spec, str):
         return SearchMethod(name=spec)
-    params: dict[str, float] = {}
-    for key, target in (
-        ("max_iterations", "max_iterations"),
-        ("ants", "n_ants"),
-        ("q0", "q0"),
-        ("rho", "rho"),
-        ("xi", "xi"),
-    ):
-        value = getattr(spec, key)
-        if value is not None:
-            params[target] = value
+    params = {
+        param: getattr(spec, key) for key, param in PARAMETER_KEYS.items() if getattr(spec, key) is not None
+    }
     return SearchMethod(name=spec.name, seed=spec.seed, budget=spec.budget, params=params)

@@ -1,8 +1,9 @@
 """The task file's shape: pydantic models that check every field, refusing unknown ones.
 
 Field validators turn what a person types into plain numbers and names (angles stay in degrees
-here; :mod:`.build` converts them); the messages they raise end up, via :mod:`.yaml_loading`, in a
-one-line :class:`~.errors.TaskFileError`.
+here; :mod:`.build` converts them); the messages they raise end up, via :mod:`.loading`, in a
+one-line :class:`~.errors.TaskFileError`. Names of methods and criteria come from their own tables
+(:data:`baseplace.search.METHODS`, :data:`baseplace.model.task.CRITERIA`).
 """
 
 from __future__ import annotations
@@ -14,16 +15,11 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from ...model.task import CRITERIA, PROFILES
+from ...search.registry import METHODS
 from .errors import describe_value
 
-#: Search methods a task file (and the command line) may name.
-METHODS = ("pacs", "pacs-t", "grid", "random", "de", "cmaes")
-#: The paper's PACS parameters (Section 5): MaxIt = 100, n_a = 5, q0 = 0.7, rho = 0.08, xi = 0.1.
-PACS_DEFAULTS: dict[str, float] = {"max_iterations": 100, "ants": 5, "q0": 0.7, "rho": 0.08, "xi": 0.1}
-
-# The same names as METHODS and baseplace.model.task.CRITERIA, spelt out because a Literal needs them.
-MethodName = Literal["pacs", "pacs-t", "grid", "random", "de", "cmaes"]
-CriterionName = Literal["index-ed", "energy", "pacs-t", "absolute-work", "peak-torque"]
+#: A method parameter as a task file spells it -> the search's keyword (``ants`` is PACS's n_a).
+PARAMETER_KEYS = {"max_iterations": "max_iterations", "ants": "n_ants", "q0": "q0", "rho": "rho", "xi": "xi"}
 
 
 def _numbers(n: int | tuple[int, ...]) -> Any:
@@ -98,17 +94,28 @@ class MoveSpec(_Strict):
 class CriterionSpec(_Strict):
     """``criterion:`` as a mapping. Joints are numbered from 1, as on a robot's drawing."""
 
-    name: CriterionName
+    name: str
     gamma: Number = 1.0
-    energy: Literal["signed", "absolute"] = "signed"
+    energy: Literal["signed", "absolute"] | None = None
     joints: list[Annotated[int, Field(ge=1)]] | None = None
     critic_joint: Annotated[int, Field(ge=1)] | None = None
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _criterion_name(cls, value: Any) -> Any:
+        return _known_name(value, "criterion", CRITERIA)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> CriterionSpec:
+        if self.name == "absolute-work" and self.energy == "signed":
+            raise ValueError("absolute-work counts the absolute work: it cannot take energy: signed")
+        return self
 
 
 class MethodSpec(_Strict):
     """``method:`` as a mapping: a search strategy, its seed and budget, and PACS's parameters."""
 
-    name: MethodName = "pacs"
+    name: str = "pacs"
     seed: Annotated[int, Field(ge=0)] = 0
     budget: Annotated[int, Field(ge=1)] | None = None
     max_iterations: Annotated[int, Field(ge=1)] | None = None
@@ -117,11 +124,20 @@ class MethodSpec(_Strict):
     rho: Annotated[float, Field(ge=0, le=1)] | None = None
     xi: Annotated[float, Field(ge=0, le=1)] | None = None
 
+    @field_validator("name", mode="before")
+    @classmethod
+    def _method_name(cls, value: Any) -> Any:
+        return _known_name(value, "method", tuple(METHODS))
+
     @model_validator(mode="after")
-    def _pacs_only(self) -> MethodSpec:
-        given = [k for k in PACS_DEFAULTS if getattr(self, k) is not None]
-        if given and self.name not in ("pacs", "pacs-t"):
-            raise ValueError(f"{', '.join(given)} apply to pacs and pacs-t only, not to {self.name}")
+    def _parameters_of_the_method(self) -> MethodSpec:
+        takes = METHODS[self.name].parameters
+        given = [
+            k for k, param in PARAMETER_KEYS.items() if getattr(self, k) is not None and param not in takes
+        ]
+        if given:
+            owners = [m for m in METHODS if PARAMETER_KEYS[given[0]] in METHODS[m].parameters]
+            raise ValueError(f"{', '.join(given)} apply to {' and '.join(owners)} only, not to {self.name}")
         return self
 
 
@@ -168,14 +184,14 @@ class TaskSpec(_Strict):
 
     robot: str | UrdfRobotSpec | DHRobotSpec
     moves: Annotated[list[MoveSpec], Field(min_length=1)]
-    profile: Literal["cubic", "quintic", "trapezoidal"] = "cubic"
+    profile: str = "cubic"
     payload: Annotated[float, Field(ge=0)] = 0.0
     tool: PoseSpec | None = None
     configuration: str = "auto"
-    criterion: CriterionName | CriterionSpec = "index-ed"
+    criterion: str | CriterionSpec = "index-ed"
     human: Annotated[list[float], _numbers((3, 4))] | None = None
     search: dict[str, Any]
-    method: MethodName | MethodSpec = "pacs"
+    method: str | MethodSpec = "pacs"
 
     @field_validator("robot", mode="before")
     @classmethod
@@ -198,7 +214,7 @@ class TaskSpec(_Strict):
     def _method_kind(cls, value: Any) -> Any:
         if isinstance(value, dict):
             return MethodSpec.model_validate(value)
-        return _known_name(value, "method", METHODS)
+        return _known_name(value, "method", tuple(METHODS))
 
     @field_validator("profile", mode="before")
     @classmethod

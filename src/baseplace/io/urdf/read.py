@@ -12,15 +12,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
+from ...kernels.chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from ...kernels.spatial import homogeneous, rot_x
 from ...model.robot import RobotModel
 from .elements import ElementReader, Inertial, Joint, RobotFileError
 
 if TYPE_CHECKING:
     from yourdfpy import Link as UrdfLink
-
-DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 
 
 def axis_to_z(axis: FloatArray) -> FloatArray:
@@ -172,7 +170,7 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
         inertia=np.array([b.inertia for b in bodies]),
         tool_rotation=tool[:3, :3],
         tool_translation=tool[:3, 3],
-        gravity=np.array(DEFAULT_GRAVITY),
+        gravity=np.array(GRAVITY_M_S2),
     )
     return RobotModel(
         name=name,

@@ -1,4 +1,4 @@
-"""Exhaustive passes on Dask (``--dask ADDRESS`` or ``--dask local``).
+"""Exhaustive passes on Dask (``--dask ADDRESS`` or ``--dask local``; ``connect`` in Python).
 
 The chunks of bases go through :mod:`baseplace.distributed` (one ``client.submit`` per chunk, the
 results gathered in order), so a run on Dask gives the same numbers as a run in this process. Dask
@@ -16,22 +16,18 @@ from typing import Any
 
 import numpy as np
 
-from ...distributed import dask_objective, evaluate_on_dask
-from ...evaluate import DEFAULT_CHUNK as EVAL_CHUNK
-from ...evaluate import Evaluation, evaluate
-from ...model.robot import RobotModel
-from ...model.task import Criterion, Task
-from ...search import SearchSpace
-from .checks import FloatArray, InputError
+from ..distributed import TASK_CHUNKS, dask_objective, evaluate_on_dask
+from ..evaluate import Evaluation, chunk_bases, evaluate
+from ..model.robot import RobotModel
+from ..model.task import Criterion, Task
+from ..search import SearchSpace
+from .problem import FloatArray, InputError, PlacementProblem
 
 #: ``--dask local``: a cluster of worker processes on this machine, for this run only.
 LOCAL = "local"
-#: Bases per call of the exhaustive search's objective and per chunk of the cost maps' pass, in
-#: this process (the default ``chunk`` of :func:`baseplace.search.grid.run` and of ``cost_maps``).
-LOCAL_CHUNK = 8192
-#: Bases per Dask task: enough work (seconds) to amortise a task's scheduling and transfer; a
-#: multiple of the evaluator's own chunk (:data:`baseplace.evaluate.DEFAULT_CHUNK`, 2048).
-DASK_CHUNK = 10 * EVAL_CHUNK
+#: Evaluator chunks (:func:`~baseplace.evaluate.chunk_bases`) per step of a sweep in this process:
+#: one objective call of the exhaustive search, one progress step of the cost maps.
+SWEEP_CHUNKS = 4
 #: Dask tasks per worker thread in one round trip: keeps every worker busy while a round ends.
 TASKS_PER_THREAD = 2
 #: Longest wait [s] for a scheduler to answer.
@@ -40,6 +36,11 @@ CONNECT_TIMEOUT_S = 3.0
 WORKER_TIMEOUT_S = 10.0
 
 Evaluator = Callable[[RobotModel, Task, FloatArray, Criterion], Evaluation]
+
+
+def sweep_chunk(problem: PlacementProblem) -> int:
+    """Bases per step of a sweep over the whole space: :data:`SWEEP_CHUNKS` evaluator chunks."""
+    return SWEEP_CHUNKS * chunk_bases(problem.robot, problem.task)
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,13 +54,13 @@ class Remote:
         As given to ``--dask``.
     threads : int
         Worker threads of the cluster when the run started.
-    chunk_size : int
-        Bases per Dask task, at least; see :attr:`task_size`.
+    task_chunks : int
+        Evaluator chunks per Dask task.
 
     Notes
     -----
-    The evaluator works through its bases :data:`~baseplace.evaluate.DEFAULT_CHUNK` at a time,
-    and a base's absolute work can differ in the last bit with the other bases of its chunk
+    The evaluator works through its bases :func:`~baseplace.evaluate.chunk_bases` at a time, and
+    a base's absolute work can differ in the last bit with the other bases of its chunk
     (vectorised sums). So that a run on Dask gives the very numbers of a local run, every Dask
     task and every round trip starts at a multiple of that chunk, as the local passes do.
     """
@@ -67,37 +68,37 @@ class Remote:
     client: Any
     address: str
     threads: int
-    chunk_size: int = DASK_CHUNK
+    task_chunks: int = TASK_CHUNKS
 
-    @property
-    def task_size(self) -> int:
-        """Bases per Dask task: ``chunk_size`` rounded up to whole chunks of the evaluator."""
-        return -(-max(self.chunk_size, 1) // EVAL_CHUNK) * EVAL_CHUNK
+    def task_size(self, problem: PlacementProblem) -> int:
+        """Bases per Dask task: ``task_chunks`` whole chunks of the evaluator."""
+        return max(self.task_chunks, 1) * chunk_bases(problem.robot, problem.task)
 
-    @property
-    def block(self) -> int:
+    def block(self, problem: PlacementProblem) -> int:
         """Bases per round trip to the cluster: a few tasks for every worker thread, in whole
-        tasks and whole local chunks."""
-        unit = math.lcm(self.task_size, LOCAL_CHUNK)
-        wanted = self.task_size * max(self.threads, 1) * TASKS_PER_THREAD
+        tasks and whole steps of a local sweep."""
+        task_size = self.task_size(problem)
+        unit = math.lcm(task_size, sweep_chunk(problem))
+        wanted = task_size * max(self.threads, 1) * TASKS_PER_THREAD
         return -(-wanted // unit) * unit
 
-    def evaluator(self) -> Evaluator:
+    def evaluator(self, problem: PlacementProblem) -> Evaluator:
         """:func:`~baseplace.evaluate.evaluate`, its chunks run on the cluster."""
+        size = self.task_size(problem)
 
         def run(robot: RobotModel, task: Task, bases: FloatArray, criterion: Criterion) -> Evaluation:
-            return evaluate_on_dask(
-                robot, task, bases, criterion, client=self.client, chunk_size=self.task_size
-            )
+            return evaluate_on_dask(robot, task, bases, criterion, client=self.client, chunk_size=size)
 
         return run
 
     def grid_objective(
-        self, robot: RobotModel, task: Task, criterion: Criterion, space: SearchSpace
+        self, problem: PlacementProblem, criterion: Criterion
     ) -> Callable[[FloatArray], FloatArray]:
         """The exhaustive search's objective on the cluster (see :class:`ReadAhead`)."""
-        objective = dask_objective(robot, task, criterion, client=self.client, chunk_size=self.task_size)
-        return ReadAhead(objective, space, self.block)
+        objective = dask_objective(
+            problem.robot, problem.task, criterion, client=self.client, chunk_size=self.task_size(problem)
+        )
+        return ReadAhead(objective, problem.space, self.block(problem))
 
 
 def local_evaluator() -> Evaluator:

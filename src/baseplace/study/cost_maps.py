@@ -8,12 +8,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-from ...io.taskfile import TaskFile
-from ...kernels.reasons import Reason
-from ...model.task import Criterion
-from ...search import SearchSpace
-from .checks import FloatArray, Progress, quiet, with_kind
-from .remote import Remote, local_evaluator
+from ..evaluate import configurations
+from ..kernels.reasons import Reason
+from ..model.task import Criterion
+from ..search import SearchSpace
+from .problem import FloatArray, PlacementProblem, Progress, quiet
+from .remote import Remote, local_evaluator, sweep_chunk
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,15 +52,7 @@ class CostMaps:
 
     def cost(self, criterion: Criterion) -> tuple[FloatArray, NDArray[np.intp]]:
         """Cost map (space.shape; inf where infeasible) and the configuration kept per base."""
-        per = {
-            "index-ed": self.index_ed,
-            "energy": self.energy_j,
-            "absolute-work": self.absolute_work_j,
-            "peak-torque": self.critic_torque_nm,
-        }.get(criterion.kind)
-        if per is None:  # pacs-t
-            with np.errstate(invalid="ignore", over="ignore"):
-                per = self.energy_j * self.critic_torque_nm**criterion.gamma
+        per = criterion.cost(self.index_ed, self.energy_j, self.critic_torque_nm)
         masked = np.where(self.feasible & np.isfinite(per), per, np.inf)
         choice = np.argmin(masked, axis=0)
         return np.take_along_axis(masked, choice[None], axis=0)[0], choice
@@ -85,23 +77,35 @@ class CostMaps:
 
 
 def cost_maps(
-    tf: TaskFile,
-    criterion: Criterion,
+    problem: PlacementProblem,
+    criterion: Criterion | None = None,
     progress: Progress = quiet,
-    chunk: int = 8192,
     remote: Remote | None = None,
 ) -> CostMaps:
     """Evaluate every base of the search space on every configuration (see :class:`CostMaps`).
 
-    With ``remote`` the bases go to its Dask cluster, ``remote.block`` of them per round trip
-    (instead of ``chunk``); the maps are the same.
+    Parameters
+    ----------
+    problem : PlacementProblem
+    criterion : Criterion, optional
+        Gives the energy mode and joints of the maps (the problem's by default); the maps hold
+        every criterion, :meth:`CostMaps.cost` picks one.
+    progress : callable, optional
+        ``progress(done, total, note)`` after every step of :func:`~.remote.sweep_chunk` bases.
+    remote : Remote, optional
+        A Dask cluster: the bases go there, ``remote.block(problem)`` of them per round trip;
+        the maps are the same.
+
+    Returns
+    -------
+    CostMaps
     """
     t0 = time.perf_counter()
-    run = local_evaluator() if remote is None else remote.evaluator()
-    if remote is not None:
-        chunk = remote.block
-    space = tf.space
-    labels = tuple(tf.robot.ik.labels) if tf.task.configuration == "auto" else (tf.task.configuration,)
+    criterion = criterion or problem.criterion
+    run = local_evaluator() if remote is None else remote.evaluator(problem)
+    chunk = sweep_chunk(problem) if remote is None else remote.block(problem)
+    space = problem.space
+    labels = configurations(problem.robot, problem.task)
     k, n = len(labels), space.size
     fields = {
         name: np.full((k, n), np.nan)
@@ -109,14 +113,14 @@ def cost_maps(
     }
     feasible = np.zeros((k, n), dtype=bool)
     reason = np.zeros((k, n), dtype=np.int64)
-    plain = with_kind(criterion, "index-ed")
-    tasks = [replace(tf.task, configuration=label) for label in labels]
+    plain = criterion.with_kind("index-ed")
+    tasks = [replace(problem.task, configuration=label) for label in labels]
     done = 0
     for start in range(0, n, chunk):
         stop = min(start + chunk, n)
         bases = space.bases(space.unravel(np.arange(start, stop)))
         for c, task in enumerate(tasks):
-            ev = run(tf.robot, task, bases, plain)
+            ev = run(problem.robot, task, bases, plain)
             feasible[c, start:stop] = ev.feasible
             reason[c, start:stop] = ev.reason
             for name, arr in fields.items():

@@ -1,0 +1,145 @@
+"""The ask/tell strategy base and the one driver loop that owns budget, callback, history and result.
+
+A strategy (PACS, random, CMA-ES) subclasses :class:`Strategy` and writes :meth:`~Strategy.ask`
+and whatever else it does differently; :func:`drive` runs it. A strategy that cannot be cut
+into ask/tell (scipy's differential evolution drives itself) still builds its result with
+:func:`~baseplace.search.result.build_result`.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .objective import CachedObjective
+from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult, build_result, call_back
+
+#: Distinct evaluations of a search that is given no budget.
+DEFAULT_BUDGET = 500
+
+
+def make_rng(seed: int | None) -> np.random.Generator:
+    """The run's only generator: ``np.random.default_rng(seed)``."""
+    if isinstance(seed, np.random.Generator):
+        raise TypeError("pass an int seed (or None), not a Generator: results record the seed")
+    return np.random.default_rng(seed)
+
+
+def check_budget(budget: int | None, default: int = DEFAULT_BUDGET) -> int:
+    """A positive integer budget of distinct evaluations (``default`` when None)."""
+    if budget is None:
+        return default
+    if int(budget) != budget or budget < 1:
+        raise ParameterError("budget", f"budget must be a positive integer, got {budget}")
+    return int(budget)
+
+
+class Strategy(ABC):
+    """A search that :func:`drive` runs by asking for grid points and telling their costs.
+
+    Only :meth:`ask` is required; the other hooks default to a strategy that learns nothing from
+    the costs, keeps no best of its own and has nothing to report.
+    """
+
+    @abstractmethod
+    def ask(self) -> NDArray[np.intp]:
+        """Indices (n, d) to evaluate next; an empty array ends the run."""
+
+    def tell(self, indices: NDArray[np.intp], costs: NDArray[np.float64]) -> None:  # noqa: B027
+        """Costs (n,) of the indices just asked for (``inf`` for infeasible or unevaluated)."""
+
+    def best(self) -> tuple[float, int] | None:
+        """The strategy's own best-so-far (cost, flat index), or None to use the cache's."""
+        return None
+
+    def status(self) -> str:
+        """A note for the result message ("" when nothing to say)."""
+        return ""
+
+    def info(self) -> dict[str, Any]:
+        """Method-specific details for :attr:`SearchResult.info`."""
+        return {}
+
+
+def drive(
+    strategy: Strategy,
+    cache: CachedObjective,
+    *,
+    method: str,
+    seed: int | None,
+    callback: Callback | None,
+    max_iterations: int,
+    trace_asked: bool = False,
+    start: float | None = None,
+) -> SearchResult:
+    """Run an ask/tell strategy until it ends, the budget is spent or the callback stops it.
+
+    Parameters
+    ----------
+    strategy : Strategy
+    cache : CachedObjective
+        Owns the budget and counts distinct evaluations.
+    method : str
+        Name recorded in the result.
+    seed : int or None
+        Recorded in the result.
+    callback : callable, optional
+        Called after every iteration with an intermediate :class:`SearchResult`.
+    max_iterations : int
+        Upper bound on ask/tell rounds.
+    trace_asked : bool
+        Record every asked batch as the trace, shape (iterations, n, d) (PACS); otherwise the
+        trace is the distinct evaluated bases in order.
+    start : float, optional
+        ``time.perf_counter()`` at the start of the run (includes set-up work).
+    """
+    t0 = time.perf_counter() if start is None else start
+    space = cache.space
+    history: list[float] = []
+    asked: list[NDArray[np.float64]] = []
+
+    def current(message: str, success: bool | None = None) -> SearchResult:
+        own = strategy.best()
+        cost, flat = own if own is not None else (cache.best_cost, cache.best_flat)
+        if trace_asked:
+            trace = np.array(asked) if asked else np.zeros((0, 0, space.dims))
+        else:
+            trace = space.bases(cache.evaluated_indices())
+        return build_result(
+            space,
+            cost,
+            flat,
+            method=method,
+            seed=seed,
+            started_s=t0,
+            history=history,
+            trace=trace,
+            evaluations=cache.evaluations,
+            objective_calls=cache.calls,
+            message=message,
+            notes=strategy.status(),
+            success=success,
+            info=strategy.info(),
+        )
+
+    spent = f"budget of {cache.budget} distinct evaluations spent"
+    for _ in range(max_iterations):
+        indices = strategy.ask()
+        if len(indices) == 0:
+            return current(spent if cache.remaining == 0 else "the strategy has nothing left to try")
+        costs = cache(indices)
+        strategy.tell(indices, costs)
+        own = strategy.best()
+        history.append(own[0] if own is not None else cache.best_cost)
+        if trace_asked:
+            asked.append(space.bases(indices))
+        stop = call_back(callback, lambda: current("running", success=False))
+        if cache.exhausted:  # the run is over anyway: a stop request changes nothing
+            return current(spent)
+        if stop:
+            return current(STOPPED_BY_CALLBACK, success=False)
+    return current(f"{max_iterations} iterations done")

@@ -1,0 +1,65 @@
+"""The checks that refuse a run which cannot succeed, before it spends any time."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kernels.reasons import Reason
+from ..model.task import Criterion
+from ..search import SearchSpace
+from .problem import FloatArray, InputError, PlacementProblem
+
+#: Largest exhaustive search run without asking (``--max-grid``); about a minute on 2 cores.
+DEFAULT_MAX_GRID = 500_000
+#: Bases sampled to check that some base of a large space reaches the whole task.
+REACH_SAMPLE = 2_000
+
+
+def check_reachable(problem: PlacementProblem, criterion: Criterion | None = None) -> None:
+    """Raise :class:`InputError` if no base of the search space (or of a sample of it) can do
+    the task, saying why the bases fail."""
+    space = problem.space
+    if space.size <= REACH_SAMPLE:
+        bases = space.bases(space.unravel(np.arange(space.size)))
+        what = f"the {space.size:,} bases of the search space"
+    else:
+        bases = sample_bases(space, REACH_SAMPLE)
+        what = f"{len(bases)} bases spread over the search space ({space.size:,} in all)"
+    ev = problem.evaluate(bases, criterion)
+    if ev.feasible.any():
+        return
+    codes, counts = np.unique(ev.reason, return_counts=True)
+    common = Reason(int(codes[np.argmax(counts)])).text
+    raise InputError(
+        problem.source,
+        "search",
+        f"no base can do this task: none of {what} is feasible (most often: {common}); "
+        "move the search space or the task points",
+    )
+
+
+def sample_bases(space: SearchSpace, n: int) -> FloatArray:
+    """About ``n`` bases: an even sub-grid (every coordinate's ends included) plus the centre."""
+    shape = np.array(space.shape)
+    free = shape > 1
+    per_axis = max(2, int(np.floor(n ** (1.0 / max(int(free.sum()), 1)))))
+    axes = []
+    for size in shape:
+        k = min(int(size), per_axis)
+        axes.append(np.unique(np.round(np.linspace(0, size - 1, k)).astype(np.intp)))
+    mesh = np.meshgrid(*axes, indexing="ij")
+    idx = np.stack([m.ravel() for m in mesh], axis=-1)
+    idx = np.vstack([idx, space.centre_indices()[None]])
+    return space.bases(idx)
+
+
+def check_grid_size(problem: PlacementProblem, max_grid: int = DEFAULT_MAX_GRID) -> None:
+    """Refuse an exhaustive search over more than ``max_grid`` bases, saying how many there are."""
+    n = problem.space.size
+    if n > max_grid:
+        raise InputError(
+            problem.source,
+            "search",
+            f"the exhaustive search would evaluate {n:,} bases ({problem.space.describe()}), more than "
+            f"the limit of {max_grid:,}; coarsen the ranges or raise --max-grid",
+        )

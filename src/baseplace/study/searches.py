@@ -1,0 +1,149 @@
+"""One search method on a placement problem, and the label a table or figure gives it."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..evaluate import Evaluation, make_objective
+from ..model.task import Criterion
+from ..search import METHODS, ParameterError, SearchResult, method
+from .checks import DEFAULT_MAX_GRID, check_grid_size
+from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
+from .remote import Remote, sweep_chunk
+
+
+@dataclass(frozen=True, eq=False)
+class Run:
+    """One search and the evaluations of its answer.
+
+    Attributes
+    ----------
+    method : str
+        The method's name (a key of :data:`~baseplace.search.METHODS`).
+    label : str
+        Row name, e.g. ``"PACS-T, gamma=2"``.
+    criterion : Criterion
+    result : SearchResult
+    evaluation : Evaluation or None
+        Every criterion at the best base (None when nothing feasible was found).
+    best_path : ndarray, shape (iterations, d)
+        Best-so-far base after every iteration (for Fig. 7b).
+    """
+
+    method: str
+    label: str
+    criterion: Criterion
+    result: SearchResult
+    evaluation: Evaluation | None
+    best_path: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
+
+
+def run_method(
+    problem: PlacementProblem,
+    name: str,
+    criterion: Criterion | None = None,
+    *,
+    seed: int | None = 0,
+    budget: int | None = None,
+    params: Mapping[str, float] | None = None,
+    label: str | None = None,
+    max_grid: int = DEFAULT_MAX_GRID,
+    progress: Progress = quiet,
+    remote: Remote | None = None,
+) -> Run:
+    """Run one search method on a problem's space from its human base.
+
+    Parameters
+    ----------
+    problem : PlacementProblem
+    name : str
+        A method of :data:`~baseplace.search.METHODS`.
+    criterion : Criterion, optional
+        What the search minimises (the problem's by default).
+    seed : int, optional
+    budget : int, optional
+        Distinct evaluations; the method's default when None (the exhaustive ``grid`` takes
+        none).
+    params : mapping, optional
+        Method parameters (PACS: ``max_iterations``, ``n_ants``, ``q0``, ``rho``, ``xi``); those
+        the method does not take are left out, so one set serves every method.
+    label : str, optional
+        Row name; :func:`method_label` by default.
+    max_grid : int
+        Largest space the exhaustive search accepts (:class:`InputError` otherwise).
+    progress : callable, optional
+        ``progress(iteration, expected_iterations, note)`` after every iteration.
+    remote : Remote, optional
+        A Dask cluster for the exhaustive search's bases (same result); the other methods
+        ignore it.
+
+    Raises
+    ------
+    InputError
+        For an exhaustive search over more than ``max_grid`` bases, or a method parameter out
+        of its range (:class:`~baseplace.search.ParameterError`, field ``"method"``).
+    """
+    criterion = criterion or problem.criterion
+    info = method(name)
+    space = problem.space
+    kwargs: dict[str, Any] = {"initial": problem.human_base()}
+    kwargs.update({k: v for k, v in (params or {}).items() if k in info.parameters})
+    if info.exhaustive:
+        check_grid_size(problem, max_grid)
+        budget = None
+        kwargs["max_points"] = max(max_grid, space.size)
+        kwargs["chunk"] = sweep_chunk(problem)
+    path: list[FloatArray] = []
+    total = _expected_iterations(info.name, budget, kwargs, space.size)
+
+    def callback(intermediate: SearchResult) -> None:
+        path.append(np.array(intermediate.best_base, dtype=float))
+        best = intermediate.best_cost
+        note = f"best {best:.6g}" if np.isfinite(best) else "no feasible base yet"
+        progress(intermediate.iterations, total, f"{intermediate.evaluations} evaluations, {note}")
+
+    if info.exhaustive and remote is not None:
+        objective = remote.grid_objective(problem, criterion)
+    else:
+        objective = make_objective(problem.robot, problem.task, criterion)
+    try:
+        result = info.run(objective, space, budget=budget, seed=seed, callback=callback, **kwargs)
+    except ParameterError as exc:
+        raise InputError(problem.source, "method", str(exc)) from None
+    path.append(np.array(result.best_base, dtype=float))
+    best_ev = problem.evaluate(result.best_base, criterion) if result.feasible else None
+    return Run(
+        method=info.name,
+        label=label or method_label(info.name, criterion),
+        criterion=criterion,
+        result=result,
+        evaluation=best_ev,
+        best_path=np.array(path[-max(result.iterations, 1) :]),
+    )
+
+
+def _expected_iterations(name: str, budget: int | None, kwargs: Mapping[str, Any], size: int) -> int:
+    """Iterations a run will take, for the progress indicator (0 when unknown)."""
+    parameters = METHODS[name].parameters
+    if "n_ants" in parameters:
+        if "max_iterations" in kwargs:
+            return int(kwargs["max_iterations"])
+        ants = int(kwargs.get("n_ants", parameters["n_ants"]))
+        return int(budget // ants) if budget is not None else int(parameters["max_iterations"])
+    if METHODS[name].exhaustive:
+        return max(1, -(-size // int(kwargs["chunk"])))
+    return 0
+
+
+def method_label(name: str, criterion: Criterion) -> str:
+    """How a table names a method's row: ``PACS``, ``PACS-T, gamma=2``, ``DE (energy)``."""
+    label = METHODS[name].label if name in METHODS else name
+    if criterion.kind == "pacs-t":
+        return f"{label}, gamma={criterion.gamma:g}"
+    if name == "pacs" and criterion.kind == "index-ed":
+        return label
+    return f"{label} ({criterion.kind})"
