@@ -20,9 +20,9 @@ from baseplace import study
 from baseplace.cli import main
 from baseplace.distributed import TASK_CHUNKS, evaluate_on_dask
 from baseplace.evaluate import chunk_bases, evaluate, make_objective
-from baseplace.study import ReadAhead, Remote, sweep_chunk
 from baseplace.io.taskfile import load_task_file
 from baseplace.search import run_search
+from baseplace.study import ReadAhead, Remote, sweep_chunk
 
 COARSE = COARSE_TASK
 UNREACHABLE = "tcp://127.0.0.1:1"  # loopback, a port nothing listens on

@@ -121,8 +121,8 @@ def test_torque_profile_follows_each_moves_payload() -> None:
     """The static torque at a pick (loaded) and at the following rest (empty) differ by the
     payload's gravity moment: the figure must not plot every move loaded."""
     import baseplace as bp
-    from baseplace.study import torque_profile
     from baseplace.evaluate import evaluate
+    from baseplace.study import torque_profile
 
     arm = bp.load_robot("paper-arm")
     a, b = [1.5, 0.0, 1.0], [0.0, 1.5, 1.0]  # both 1.5 m out at shoulder height
