@@ -1,6 +1,6 @@
 """How close does each search method get to the exhaustive optimum at 500 evaluations?
 
-For the paper's Examples 3, 4 and 5 (points from paper-notes.md) and 20 seeded random tasks, the
+For the paper's Examples 3, 4 and 5 (points from docs/conventions.md) and 20 seeded random tasks, the
 exhaustive search gives the true optimum on the grid; every method then runs for 20 seeds at a
 budget of 500 distinct evaluations, starting from the task's human base. The table gives the
 median and worst gap to the optimum (%), how often the optimum itself was found, the median

@@ -7,7 +7,7 @@ robot: paper-arm
 moves:
   - start: [0.2, -1.0, 0.8]    # P_A [m]: wrist centre (no tool offset)
     goal: [-1.0, 0.2, 1.3]     # P_B [m]
-    duration: 1.0              # t_f [s]: the paper gives none; paper-notes.md fixes 1 s
+    duration: 1.0              # t_f [s]: the paper gives none; docs/conventions.md fixes 1 s
 profile: cubic
 criterion: index-ed
 # Human base: on the symmetry line x = y below the midpoint of P_A and P_B, on the floor (z = 0).

@@ -7,7 +7,7 @@ robot: paper-arm
 moves:
   - start: [0.8, 0, 1]         # P_A [m]
     goal: [-0.8, 0, 1.15]      # P_B [m]
-    duration: 1.0              # t_f [s] (paper-notes.md)
+    duration: 1.0              # t_f [s] (docs/conventions.md)
 # Human base: the "intuitive idea" the paper tests, midway between P_A and P_B.
 human: [0, 0, 0]
 search:

@@ -4,9 +4,9 @@ robot: paper-arm
 moves:
   - start: [0.5, -1, 1]        # P_A [m]
     goal: [-0.5, 1, 1]         # P_B [m]
-    duration: 1.0              # t_f [s] (paper-notes.md)
+    duration: 1.0              # t_f [s] (docs/conventions.md)
 # The text gives the initial base as [0.5, 0.5, 0], Table 3 as [-0.5, -0.5, 0]: we use Table 3's,
-# the one the paper evaluates (paper-notes.md).
+# the one the paper evaluates (docs/conventions.md).
 human: [-0.5, -0.5, 0]
 # Note: P_A and P_B are at the same height, so under the paper's signed energy (Eq. 5) every base on
 # the perpendicular bisector of P_A P_B (the line y = x / 2 here) needs zero net work: joints 2 and 3

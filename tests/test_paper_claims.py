@@ -1,6 +1,6 @@
 """The paper's qualitative claims, checked on its examples with exhaustive search on coarse grids.
 
-paper-notes.md: the paper's tables cannot serve as reference values, but its qualitative claims can
+docs/conventions.md: the paper's tables cannot serve as reference values, but its qualitative claims can
 be checked. Claims that do not hold under our conventions are recorded here as such, so that a change
 which silently flips one is noticed.
 """

@@ -9,7 +9,7 @@ from baseplace.search import SearchSpace, parse_range
 
 
 def test_paper_range_has_201_values():
-    # paper-notes.md: "-1:0.01:1 has 201 values" (the paper's 4E+4 is 201**2 = 40,401).
+    # docs/conventions.md: "-1:0.01:1 has 201 values" (the paper's 4E+4 is 201**2 = 40,401).
     v = parse_range("-1:0.01:1")
     assert v.size == 201
     assert v[0] == -1.0 and v[-1] == 1.0 and v[100] == 0.0

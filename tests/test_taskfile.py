@@ -123,7 +123,7 @@ def test_example_spaces_follow_the_paper() -> None:
         5: (201, 201, 1),
     }
     ex5 = load_task_file(EXAMPLES / "example5.yaml")
-    assert_allclose(ex5.human_base(), [-0.5, -0.5, 0.0])  # Table 3's, see paper-notes.md
+    assert_allclose(ex5.human_base(), [-0.5, -0.5, 0.0])  # Table 3's, see docs/conventions.md
 
 
 def _edit(old: str, new: str) -> str:

@@ -6,7 +6,7 @@ robot: paper-arm
 moves:
   - start: [0.2, -1.0, 0.8]    # P_A [m]
     goal: [-1.0, 0.2, 1.3]     # P_B [m]
-    duration: 1.0              # t_f [s] (paper-notes.md)
+    duration: 1.0              # t_f [s] (docs/conventions.md)
 human: [-0.4, -0.4, 0]         # on the symmetry line, on the floor
 search:
   x: "-1:0.01:0"

@@ -4,7 +4,7 @@ robot: paper-arm
 moves:
   - start: [1.2, 0.8, 0.6]     # P_A [m]: wrist centre
     goal: [1.4, -0.6, 1.2]     # P_B [m]
-    duration: 1.0              # t_f [s]: the paper gives none; paper-notes.md fixes 1 s
+    duration: 1.0              # t_f [s]: the paper gives none; docs/conventions.md fixes 1 s
 profile: cubic
 criterion: index-ed            # PACS; `baseplace compare` adds PACS-T at gamma = 0, 1, 2, 4
 human: [0, 0, 0]               # the paper's initial base O

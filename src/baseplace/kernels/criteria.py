@@ -1,6 +1,6 @@
 """Energy and torque criteria of a move, from torques and rates sampled on Chebyshev nodes.
 
-Definitions (paper-notes.md): the signed work of joint i is ``E_i = int tau_i qd_i dt``; the energy of
+Definitions (docs/conventions.md): the signed work of joint i is ``E_i = int tau_i qd_i dt``; the energy of
 a set of joints is ``E_t = sum |E_i|`` and the energy-distribution index is ``index-ed = ||E||_2``;
 the absolute work ``int |tau_i qd_i| dt`` is what a drive that cannot regenerate spends.
 """

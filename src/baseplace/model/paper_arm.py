@@ -1,4 +1,4 @@
-"""The paper's normalised 6-DOF arm (Cárdenas Correa and Dutra; conventions of paper-notes.md)."""
+"""The paper's normalised 6-DOF arm (Cárdenas Correa and Dutra; conventions of docs/conventions.md)."""
 
 from __future__ import annotations
 
@@ -54,6 +54,6 @@ def paper_arm() -> RobotModel:
         ik=WristPointIK(shoulder_height=length, upper_arm=length, forearm=length),
         source=(
             "E. F. Cárdenas Correa and M. S. Dutra, 'Manipulator base placement solved with heuristic "
-            "search', Table 1 and Sec. 3, with the conventions of paper-notes.md"
+            "search', Table 1 and Sec. 3, with the conventions of docs/conventions.md"
         ),
     )

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from pathlib import Path
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+
+from ..io.files import atomic_write_bytes
 
 FORMATS = ("png", "svg")
 DPI = 130
@@ -25,20 +26,11 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def save(figure: Figure, folder: str | Path, stem: str, formats: tuple[str, ...] = FORMATS) -> list[str]:
-    """Write ``folder/stem.png`` and ``folder/stem.svg``; each file goes to a temporary name in the
-    same folder first and is renamed into place. Returns the paths written."""
-    out = Path(folder)
-    out.mkdir(parents=True, exist_ok=True)
+    """Write ``folder/stem.png`` and ``folder/stem.svg``, each atomically (an interrupted run
+    leaves the old file or none). Returns the paths written."""
     written = []
     for fmt in formats:
-        target = out / f"{stem}.{fmt}"
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=out)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                figure.savefig(fh, format=fmt, dpi=DPI)
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        written.append(str(target))
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format=fmt, dpi=DPI)
+        written.append(str(atomic_write_bytes(Path(folder) / f"{stem}.{fmt}", buffer.getvalue())))
     return written
