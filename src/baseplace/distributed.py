@@ -64,7 +64,8 @@ def evaluate_on_dask(
     Evaluation
         The same arrays, in the same order, as one call to ``evaluate`` would give.
     """
-    import dask
+    from dask.base import compute
+    from dask.delayed import delayed
 
     base_arr = np.asarray(bases, dtype=float)
     if chunk_size is None:
@@ -75,8 +76,8 @@ def evaluate_on_dask(
     if not chunks:
         return evaluate(robot, task, base_arr, criterion, **options)
     if client is None:
-        tasks = [dask.delayed(evaluate)(robot, task, c, criterion, **options) for c in chunks]
-        parts = list(dask.compute(*tasks))
+        tasks = [delayed(evaluate)(robot, task, c, criterion, **options) for c in chunks]
+        parts = list(compute(*tasks))
     else:
         # send the model and task once to every worker, not once per chunk; under keys of this
         # call's own (hash=False): content-hashed keys are shared with an earlier call's, whose

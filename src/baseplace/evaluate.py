@@ -412,7 +412,7 @@ def _to_base_frame(targets: FloatArray, bases: FloatArray) -> FloatArray:
     rot_t = np.swapaxes(rot_z(yaw), -1, -2)[:, None]  # (N, 1, 3, 3) world -> base
     origin = bases[:, None, :3]
     if targets.ndim == 2:
-        return np.einsum("nij,npj->npi", rot_t[:, 0], targets[None] - origin)
+        return np.asarray(np.einsum("nij,npj->npi", rot_t[:, 0], targets[None] - origin), dtype=np.float64)
     out = np.zeros((len(bases), *targets.shape))
     out[..., :3, :3] = rot_t @ targets[None, :, :3, :3]
     out[..., :3, 3] = np.einsum("nij,npj->npi", rot_t[:, 0], targets[None, :, :3, 3] - origin)

@@ -15,7 +15,7 @@ from typing import NoReturn
 
 from ..io.taskfile import TaskFileError
 from ..model.task import CRITERIA
-from ..search import METHODS
+from ..search import DEFAULT_BUDGET, METHODS
 from ..study import DEFAULT_MAX_GRID, InputError
 
 __all__ = ["main", "build_parser"]
@@ -114,6 +114,13 @@ def _dask_address(text: str) -> str:
     return address
 
 
+_PACS = METHODS["pacs"].parameters
+_BUDGET_HELP = (
+    f"distinct evaluations (default {DEFAULT_BUDGET}; PACS: {int(_PACS['max_iterations'])} "
+    f"iterations x {int(_PACS['n_ants'])} ants)"
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print one JSON document on stdout")
@@ -169,9 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--method", choices=list(METHODS), help="search method (default: the task file's, else pacs)"
     )
     p.add_argument("--seed", type=_seed, help="random seed (default: the task file's, else 0)")
-    p.add_argument(
-        "--budget", type=_positive_int, help="distinct evaluations (PACS: 500 = 100 iterations x 5 ants)"
-    )
+    p.add_argument("--budget", type=_positive_int, help=_BUDGET_HELP)
     max_grid_option(p)
     dask_option(p)
     criterion_options(p)

@@ -73,7 +73,7 @@ def piece_times(breakpoints_s: ArrayLike, rule: ChebyshevRule) -> FloatArray:
     """Sample times of every piece, shape (P, K) [s], for breakpoints (P + 1,) [s]."""
     b = np.asarray(breakpoints_s, dtype=float)
     mid, half = 0.5 * (b[1:] + b[:-1]), 0.5 * (b[1:] - b[:-1])
-    return mid[:, None] + half[:, None] * rule.nodes[None, :]
+    return np.asarray(mid[:, None] + half[:, None] * rule.nodes[None, :], dtype=np.float64)
 
 
 def energy_and_index(joint_energy_j: ArrayLike) -> tuple[FloatArray, FloatArray]:

@@ -16,7 +16,7 @@ import math
 
 import numba
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .chain import PRISMATIC, Chain, FloatArray
 
@@ -25,8 +25,21 @@ _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
 @numba.njit(cache=True, fastmath={"contract"}, nogil=True)
 def _rnea_block(
-    q, qd, qdd, start, stop, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
-):
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+    start: int,
+    stop: int,
+    offset: FloatArray,
+    place_r: FloatArray,
+    place_p: FloatArray,
+    prismatic: NDArray[np.bool_],
+    mass: FloatArray,
+    com: FloatArray,
+    inertia: FloatArray,
+    accel0: FloatArray,
+    tau: FloatArray,
+) -> None:
     # bodies past the last massive one feel no force: their torques are zero and are not computed
     n = mass.shape[0]
     # per-joint workspace, reused for every sample of the block
@@ -140,7 +153,19 @@ def _rnea_block(
 
 
 @numba.njit(cache=True, parallel=True, nogil=True)
-def _rnea_batch(q, qd, qdd, offset, place_r, place_p, prismatic, mass, com, inertia, accel0):
+def _rnea_batch(
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+    offset: FloatArray,
+    place_r: FloatArray,
+    place_p: FloatArray,
+    prismatic: NDArray[np.bool_],
+    mass: FloatArray,
+    com: FloatArray,
+    inertia: FloatArray,
+    accel0: FloatArray,
+) -> FloatArray:
     samples = q.shape[0]
     tau = np.empty_like(q)
     tau[:, mass.shape[0] :] = 0.0
@@ -200,4 +225,4 @@ def inverse_dynamics(chain: Chain, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) 
     )
     if np.any(chain.armature):
         tau += flat[2] * chain.armature
-    return tau.reshape(shape)
+    return np.asarray(tau.reshape(shape), dtype=np.float64)

@@ -39,7 +39,9 @@ _TOL = 1e-9  # slack on |cos| <= 1 and similar reach tests, for targets exactly 
 _SINGULAR = 1e-12  # |sin(q5)| below this: wrist singular, q4 set to zero
 
 
-def elbow_is_up(reach: FloatArray, height: FloatArray, elbow_x: FloatArray, elbow_y: FloatArray):
+def elbow_is_up(
+    reach: FloatArray, height: FloatArray, elbow_x: FloatArray, elbow_y: FloatArray
+) -> NDArray[np.bool_]:
     """Whether the elbow at ``(elbow_x, elbow_y)`` lies above the line from the shoulder (origin)
     to the wrist at ``(reach, height)``, all in the arm's vertical plane, shapes (...)."""
     cross = reach * elbow_y - height * elbow_x

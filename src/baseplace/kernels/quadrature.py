@@ -117,7 +117,7 @@ def peak_abs(values: FloatArray, rule: ChebyshevRule, fine: FloatArray | None = 
     with np.errstate(divide="ignore", invalid="ignore"):
         vertex = mid - (right - left) ** 2 / (8 * curvature)
     refined = np.where((best == interior) & (curvature < 0), vertex, mid)
-    return np.maximum(refined, np.abs(values).max(axis=-1))
+    return np.asarray(np.maximum(refined, np.abs(values).max(axis=-1)), dtype=np.float64)
 
 
 def integral(values: FloatArray, rule: ChebyshevRule) -> FloatArray:

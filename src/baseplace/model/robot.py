@@ -35,7 +35,7 @@ class IKResult:
     @property
     def feasible(self) -> NDArray[np.bool_]:
         """Shape (..., k)."""
-        return self.reason == Reason.FEASIBLE
+        return np.asarray(self.reason == Reason.FEASIBLE, dtype=np.bool_)
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,12 +109,12 @@ class RobotModel:
     @property
     def revolute(self) -> NDArray[np.bool_]:
         """Which joints are revolute, shape (n,)."""
-        return self.chain.joint_type == REVOLUTE
+        return np.asarray(self.chain.joint_type == REVOLUTE, dtype=np.bool_)
 
     @property
     def unlimited(self) -> NDArray[np.bool_]:
         """Revolute joints without a position range: they move the short way, shape (n,)."""
-        return self.revolute & ~np.all(np.isfinite(self.position_limits), axis=-1)
+        return np.asarray(self.revolute & ~np.all(np.isfinite(self.position_limits), axis=-1), dtype=np.bool_)
 
     def with_payload(self, mass_kg: float) -> RobotModel:
         """The same robot carrying a point mass at the tool point [kg]."""

@@ -240,7 +240,7 @@ class SearchSpace:
     def ravel(self, indices: ArrayLike) -> NDArray[np.int64]:
         """Flat (C-order) grid index of each point, shape (...,) from indices (..., d)."""
         idx = self.check_indices(indices)
-        return np.ravel_multi_index(tuple(np.moveaxis(idx, -1, 0)), self.shape).astype(np.int64)
+        return np.asarray(np.ravel_multi_index(tuple(np.moveaxis(idx, -1, 0)), self.shape), dtype=np.int64)
 
     def unravel(self, flat: ArrayLike) -> NDArray[np.intp]:
         """Indices (..., d) of flat (C-order) grid indices (...,)."""

@@ -59,7 +59,7 @@ class CostMaps:
 
     def take(self, values: FloatArray, choice: NDArray[np.intp]) -> FloatArray:
         """A per-configuration map (k, *shape) at the configuration kept per base."""
-        return np.take_along_axis(values, choice[None], axis=0)[0]
+        return np.asarray(np.take_along_axis(values, choice[None], axis=0)[0], dtype=np.float64)
 
     def best(self, criterion: Criterion) -> tuple[FloatArray, float]:
         """The optimum base (d,) and its cost; NaN base and inf cost when none is feasible."""

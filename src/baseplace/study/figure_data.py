@@ -83,7 +83,7 @@ def arm_poses(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
     def world(points: FloatArray) -> FloatArray:
-        return points @ rot.T + base[:3]
+        return np.asarray(points @ rot.T + base[:3], dtype=np.float64)
 
     q_keys = [ev.q_start[0, m] for m in range(len(task.moves))] + [ev.q_goal[0, -1]]
     poses = []

@@ -167,7 +167,7 @@ def _probe(address: str, timeout: float) -> None:
     """
     import asyncio
 
-    from distributed.comm import connect as open_comm
+    from distributed.comm.core import connect as open_comm
     from distributed.security import Security
 
     async def knock() -> None:

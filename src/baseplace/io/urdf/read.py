@@ -34,7 +34,7 @@ def axis_to_z(axis: FloatArray) -> FloatArray:
         return rot_x(np.pi)
     v = np.cross(z, axis)
     skew = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-    return np.eye(3) + skew + skew @ skew / (1.0 + cos)
+    return np.asarray(np.eye(3) + skew + skew @ skew / (1.0 + cos), dtype=np.float64)
 
 
 def parse_urdf(text: str, *, tip: str | None = None, source: str = "<urdf string>") -> RobotModel:
