@@ -80,8 +80,20 @@ def _check_joints(chain: Chain) -> None:
         raise ValueError(f"closed-form IK is for 6-joint arms, got {chain.n_joints} joints")
 
 
+class _ClosedFormPoses:
+    """What the closed forms of the industrial arms can do: tool poses (and points), no iteration."""
+
+    @property
+    def is_numeric(self) -> bool:
+        return False
+
+    @property
+    def accepts_poses(self) -> bool:
+        return True
+
+
 @dataclass(frozen=True)
-class SphericalWristIK:
+class SphericalWristIK(_ClosedFormPoses):
     """Closed form for a Puma-type arm: shoulder offset ``d3`` and a spherical wrist.
 
     Attributes
@@ -100,14 +112,6 @@ class SphericalWristIK:
     point_rotation: tuple[tuple[float, ...], ...] = TOOL_DOWN
     labels: tuple[str, ...] = LABELS_8
 
-    @property
-    def is_numeric(self) -> bool:
-        return False
-
-    @property
-    def accepts_poses(self) -> bool:
-        return True
-
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
     ) -> tuple[FloatArray, NDArray[np.int64]]:
@@ -119,7 +123,7 @@ class SphericalWristIK:
 
 
 @dataclass(frozen=True)
-class URIK:
+class URIK(_ClosedFormPoses):
     """Closed form for the Universal Robots geometry.
 
     Attributes
@@ -138,14 +142,6 @@ class URIK:
     d6: float
     point_rotation: tuple[tuple[float, ...], ...] = TOOL_DOWN
     labels: tuple[str, ...] = LABELS_8
-
-    @property
-    def is_numeric(self) -> bool:
-        return False
-
-    @property
-    def accepts_poses(self) -> bool:
-        return True
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
