@@ -99,12 +99,13 @@ def test_repeated_sweeps_on_one_client(scheduler: str, coarse: Path) -> None:
 
 def test_task_and_round_sizes_keep_the_evaluators_chunks(coarse: Path) -> None:
     problem = load_task_file(coarse).problem
-    unit = chunk_bases(problem.robot, problem.task)
+    robot, task = problem.robot, problem.task
+    unit = chunk_bases(robot, task)
     for task_chunks, threads in [(1, 1), (3, 2), (TASK_CHUNKS, 7), (TASK_CHUNKS, 64)]:
         remote = Remote(client=None, address="", threads=threads, task_chunks=task_chunks)
-        task_size, block = remote.task_size(problem), remote.block(problem)
+        task_size, block = remote.task_size(robot, task), remote.block(robot, task)
         assert task_size == task_chunks * unit
-        assert block % task_size == 0 and block % sweep_chunk(problem) == 0
+        assert block % task_size == 0 and block % sweep_chunk(robot, task) == 0
         assert block >= task_size * threads
     assert TASK_CHUNKS * unit >= 20_000  # a Dask task is worth its scheduling
 
@@ -114,11 +115,10 @@ def test_multi_round_passes_equal_the_local_ones(scheduler: str, tmp_path: Path)
     # on the evaluator's chunk, must come out as in one process
     path = tmp_path / "fine.yaml"
     path.write_text(COARSE.replace("0.1:1", "0.02:1"))
-    tf = load_task_file(path)
+    problem = load_task_file(path).problem
     with Client(scheduler) as client:
         remote = Remote(client=client, address=scheduler, threads=1, task_chunks=1)
-        problem = tf.problem
-        assert tf.space.size > remote.block(problem)
+        assert problem.space.size > remote.block(problem.robot, problem.task)
         here, there = study.cost_maps(problem), study.cost_maps(problem, remote=remote)
         for name in ("feasible", "reason", "index_ed", "energy_j", "absolute_work_j", "critic_torque_nm"):
             np.testing.assert_array_equal(getattr(there, name), getattr(here, name), err_msg=name)

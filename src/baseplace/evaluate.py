@@ -25,9 +25,9 @@ from .model.ik import carry_turns
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
 
-#: Trajectory samples (bases x configurations x quadrature nodes of every move) the evaluator
-#: holds at once; with the arrays of a 6-joint arm about 100 MB. This is 2,048 bases of a one-move
-#: cubic task on the paper's arm (4 configurations, 33 nodes).
+#: Trajectory samples of one move (bases x configurations x quadrature nodes) the evaluator holds
+#: at once (it takes a chunk's moves one after another); with the arrays of a 6-joint arm about
+#: 100 MB. This is 2,048 bases of the paper's arm (4 configurations, 33 nodes of a cubic).
 CHUNK_SAMPLES = 270_336
 
 
@@ -37,15 +37,14 @@ def configurations(robot: RobotModel, task: Task) -> tuple[str, ...]:
 
 
 def chunk_bases(robot: RobotModel, task: Task) -> int:
-    """Bases per chunk of the evaluator: as many as hold :data:`CHUNK_SAMPLES` samples.
+    """Bases per chunk of the evaluator: as many as hold :data:`CHUNK_SAMPLES` samples of a move.
 
     The one chunk policy: a pass over many bases (a sweep, a Dask task) goes in whole chunks of
     this size, so that every base is evaluated beside the same others and gives the same bits.
-    It counts every configuration of the robot, whichever the task keeps, so that a pass per
-    configuration (the cost maps) chunks as the ``auto`` pass does.
+    It counts every configuration of the robot, whichever the task keeps: the passes of one
+    configuration each (the cost maps) then chunk as the ``auto`` pass does.
     """
-    nodes = QUADRATURE_NODES[task.profile] * (len(breakpoints(task.profile)) - 1)
-    per_base = len(robot.ik.labels) * len(task.moves) * nodes
+    per_base = len(robot.ik.labels) * QUADRATURE_NODES[task.profile] * (len(breakpoints(task.profile)) - 1)
     return max(1, CHUNK_SAMPLES // per_base)
 
 

@@ -93,8 +93,8 @@ def cost_maps(
     progress : callable, optional
         ``progress(done, total, note)`` after every step of :func:`~.remote.sweep_chunk` bases.
     remote : Remote, optional
-        A Dask cluster: the bases go there, ``remote.block(problem)`` of them per round trip;
-        the maps are the same.
+        A Dask cluster: the bases go there, ``remote.block`` of them per round trip; the maps
+        are the same.
 
     Returns
     -------
@@ -102,10 +102,11 @@ def cost_maps(
     """
     t0 = time.perf_counter()
     criterion = criterion or problem.criterion
-    run = local_evaluator() if remote is None else remote.evaluator(problem)
-    chunk = sweep_chunk(problem) if remote is None else remote.block(problem)
     space = problem.space
     labels = configurations(problem.robot, problem.task)
+    tasks = [replace(problem.task, configuration=label) for label in labels]
+    run = local_evaluator() if remote is None else remote.evaluator()
+    chunk = sweep_chunk(problem.robot, tasks[0]) if remote is None else remote.block(problem.robot, tasks[0])
     k, n = len(labels), space.size
     fields = {
         name: np.full((k, n), np.nan)
@@ -114,7 +115,6 @@ def cost_maps(
     feasible = np.zeros((k, n), dtype=bool)
     reason = np.zeros((k, n), dtype=np.int64)
     plain = criterion.with_kind("index-ed")
-    tasks = [replace(problem.task, configuration=label) for label in labels]
     done = 0
     for start in range(0, n, chunk):
         stop = min(start + chunk, n)

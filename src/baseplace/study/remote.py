@@ -38,9 +38,9 @@ WORKER_TIMEOUT_S = 10.0
 Evaluator = Callable[[RobotModel, Task, FloatArray, Criterion], Evaluation]
 
 
-def sweep_chunk(problem: PlacementProblem) -> int:
+def sweep_chunk(robot: RobotModel, task: Task) -> int:
     """Bases per step of a sweep over the whole space: :data:`SWEEP_CHUNKS` evaluator chunks."""
-    return SWEEP_CHUNKS * chunk_bases(problem.robot, problem.task)
+    return SWEEP_CHUNKS * chunk_bases(robot, task)
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,23 +70,23 @@ class Remote:
     threads: int
     task_chunks: int = TASK_CHUNKS
 
-    def task_size(self, problem: PlacementProblem) -> int:
+    def task_size(self, robot: RobotModel, task: Task) -> int:
         """Bases per Dask task: ``task_chunks`` whole chunks of the evaluator."""
-        return max(self.task_chunks, 1) * chunk_bases(problem.robot, problem.task)
+        return max(self.task_chunks, 1) * chunk_bases(robot, task)
 
-    def block(self, problem: PlacementProblem) -> int:
+    def block(self, robot: RobotModel, task: Task) -> int:
         """Bases per round trip to the cluster: a few tasks for every worker thread, in whole
         tasks and whole steps of a local sweep."""
-        task_size = self.task_size(problem)
-        unit = math.lcm(task_size, sweep_chunk(problem))
+        task_size = self.task_size(robot, task)
+        unit = math.lcm(task_size, sweep_chunk(robot, task))
         wanted = task_size * max(self.threads, 1) * TASKS_PER_THREAD
         return -(-wanted // unit) * unit
 
-    def evaluator(self, problem: PlacementProblem) -> Evaluator:
+    def evaluator(self) -> Evaluator:
         """:func:`~baseplace.evaluate.evaluate`, its chunks run on the cluster."""
-        size = self.task_size(problem)
 
         def run(robot: RobotModel, task: Task, bases: FloatArray, criterion: Criterion) -> Evaluation:
+            size = self.task_size(robot, task)
             return evaluate_on_dask(robot, task, bases, criterion, client=self.client, chunk_size=size)
 
         return run
@@ -95,10 +95,10 @@ class Remote:
         self, problem: PlacementProblem, criterion: Criterion
     ) -> Callable[[FloatArray], FloatArray]:
         """The exhaustive search's objective on the cluster (see :class:`ReadAhead`)."""
-        objective = dask_objective(
-            problem.robot, problem.task, criterion, client=self.client, chunk_size=self.task_size(problem)
-        )
-        return ReadAhead(objective, problem.space, self.block(problem))
+        robot, task = problem.robot, problem.task
+        size = self.task_size(robot, task)
+        objective = dask_objective(robot, task, criterion, client=self.client, chunk_size=size)
+        return ReadAhead(objective, problem.space, self.block(robot, task))
 
 
 def local_evaluator() -> Evaluator:

@@ -96,7 +96,7 @@ def run_method(
         check_grid_size(problem, max_grid)
         budget = None
         kwargs["max_points"] = max(max_grid, space.size)
-        kwargs["chunk"] = sweep_chunk(problem)
+        kwargs["chunk"] = sweep_chunk(problem.robot, problem.task)
     path: list[FloatArray] = []
     total = _expected_iterations(info.name, budget, kwargs, space.size)
 
