@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .chain import FloatArray
-from .quadrature import ChebyshevRule, integral, integral_abs, peak_abs
+from .quadrature import ChebyshevRule, move_criteria
 
 
 class JointCriteria(NamedTuple):
@@ -49,23 +49,11 @@ def joint_criteria(
     -------
     JointCriteria
     """
-    tau_k = np.moveaxis(np.asarray(tau, dtype=float), -1, -2)  # (..., P, n, K)
-    power = tau_k * np.moveaxis(np.asarray(qd, dtype=float), -1, -2)
     half = 0.5 * np.asarray(piece_durations_s, dtype=float)[:, None]  # dt = half dx
-    signed = (integral(power, rule) * half).sum(axis=-2)
-
-    # Peaks and |power| need the interpolant on a fine grid: only for joints that carry torque
-    # (a massless wrist has none), and once for both, since a rest-to-rest rate keeps its sign.
-    flat_tau = tau_k.reshape(-1, tau_k.shape[-1])
-    flat_power = power.reshape(flat_tau.shape)
-    loaded = np.nonzero(np.any(flat_tau != 0, axis=-1))[0]
-    fine = flat_tau[loaded] @ rule.to_fine
-    peak = np.zeros(len(flat_tau))
-    absolute = np.zeros(len(flat_tau))
-    peak[loaded] = peak_abs(flat_tau[loaded], rule, fine)
-    absolute[loaded] = integral_abs(flat_power[loaded], rule, sign_fine=fine)
-    peak = peak.reshape(tau_k.shape[:-1]).max(axis=-2)
-    absolute = (absolute.reshape(tau_k.shape[:-1]) * half).sum(axis=-2)
+    signed, absolute, peak = move_criteria(np.asarray(tau, dtype=float), np.asarray(qd, dtype=float), rule)
+    signed = (signed * half).sum(axis=-2)
+    absolute = (absolute * half).sum(axis=-2)
+    peak = peak.max(axis=-2)
     return JointCriteria(signed, absolute, peak)
 
 

@@ -5,6 +5,9 @@ represent them to near machine precision. From the node values alone we get the 
 (Clenshaw–Curtis), the peak (a fine uniform grid of the interpolant, refined by a parabola), and the
 integral of |f| (the interpolant's antiderivative between its sign changes), without evaluating the
 dynamics anywhere else.
+
+The per-row work is compiled (numba): one row (one joint on one piece of one move at one base) at
+a time, with no temporaries beyond a row's fine grid, in parallel over rows for large batches.
 """
 
 from __future__ import annotations
@@ -12,11 +15,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 
+import numba
 import numpy as np
 
 from .chain import FloatArray
 
 FINE_POINTS = 129  # uniform points per piece where peaks and sign changes are looked for (peak error < 1e-5)
+#: Rows below which the compiled kernels run on one thread: waking threads costs more than it saves.
+PARALLEL_ROWS = 4096
+NEWTON_STEPS = 3  # polishing steps of each sign change of |f|
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,88 +98,204 @@ def _antiderivative_map(n_nodes: int) -> FloatArray:
     return out
 
 
-def chebyshev_values(coefficients: FloatArray, x: FloatArray) -> FloatArray:
-    """Evaluate Chebyshev series row-wise: ``coefficients`` (R, K) at ``x`` (R,) -> (R,)."""
-    b1 = np.zeros_like(x)
-    b2 = np.zeros_like(x)
-    for k in range(coefficients.shape[-1] - 1, 0, -1):
-        b1, b2 = 2 * x * b1 - b2 + coefficients[:, k], b1
-    return x * b1 - b2 + coefficients[:, 0]
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def chebyshev_value(coefficients: FloatArray, x: float) -> float:
+    """A Chebyshev series at ``x`` by Clenshaw's recurrence; ``coefficients`` (K,)."""
+    b1 = 0.0
+    b2 = 0.0
+    for k in range(coefficients.shape[0] - 1, 0, -1):
+        b1, b2 = 2.0 * x * b1 - b2 + coefficients[k], b1
+    return float(x * b1 - b2 + coefficients[0])
 
 
-def peak_abs(values: FloatArray, rule: ChebyshevRule, fine: FloatArray | None = None) -> FloatArray:
-    """Largest |f| over [-1, 1] of the interpolant through node values (..., K) -> (...).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _derivative(coefficients: FloatArray) -> FloatArray:
+    """Chebyshev coefficients of the derivative, (K,) -> (K,)."""
+    k = coefficients.shape[0]
+    out = np.zeros(k)
+    for m in range(k - 2, -1, -1):
+        nxt = out[m + 2] if m + 2 < k else 0.0
+        out[m] = nxt + 2.0 * (m + 1) * coefficients[m + 1]
+    out[0] *= 0.5
+    return out
 
-    ``fine``, the interpolant on ``rule.fine`` (``values @ rule.to_fine``), may be passed when the
-    caller already has it.
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _times(values: FloatArray, matrix: FloatArray) -> FloatArray:
+    """``values @ matrix`` for one row (K,) and a matrix (K, M), summed in k order."""
+    out = np.zeros(matrix.shape[1])
+    for k in range(matrix.shape[0]):
+        v = values[k]
+        for m in range(matrix.shape[1]):
+            out[m] += v * matrix[k, m]
+    return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _peak(values: FloatArray, fine: FloatArray) -> float:
+    """Largest |f| of a row from its node values (K,) and interpolant on the fine grid (F,): the
+    largest fine sample, refined by the vertex of the parabola through it and its neighbours."""
+    n = fine.shape[0]
+    best = 0
+    for f in range(1, n):
+        if abs(fine[f]) > abs(fine[best]):
+            best = f
+    interior = min(max(best, 1), n - 2)
+    left, mid, right = abs(fine[interior - 1]), abs(fine[interior]), abs(fine[interior + 1])
+    curvature = left - 2.0 * mid + right
+    refined = mid
+    if best == interior and curvature < 0:
+        refined = mid - (right - left) ** 2 / (8.0 * curvature)
+    at_nodes = 0.0
+    for k in range(values.shape[0]):
+        at_nodes = max(at_nodes, abs(values[k]))
+    return float(max(refined, at_nodes))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _root(coefficients: FloatArray, slope: FloatArray, x0: float, x1: float) -> float:
+    """The sign change of a series in [x0, x1]: the secant's zero, polished by Newton steps."""
+    f0, f1 = chebyshev_value(coefficients, x0), chebyshev_value(coefficients, x1)
+    root = x0 - f0 * (x1 - x0) / (f1 - f0) if f1 != f0 else x0
+    if root != root:
+        root = 0.0
+    root = min(max(root, x0), x1)
+    for _ in range(NEWTON_STEPS):
+        step = chebyshev_value(coefficients, root) / chebyshev_value(slope, root)
+        if np.isfinite(step):
+            root = root - step
+        root = min(max(root, x0), x1)
+    return root
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _abs_integral(
+    values: FloatArray,
+    sign_fine: FloatArray,
+    total: float,
+    fine_x: FloatArray,
+    to_coefficients: FloatArray,
+    integrate: FloatArray,
+) -> float:
+    """Integral over [-1, 1] of |f| for one row: |integral| where f keeps its sign, else the
+    antiderivative summed between the sign changes found on ``sign_fine`` (F,)."""
+    coefficients = np.zeros(0)
+    slope = np.zeros(0)
+    antiderivative = np.zeros(0)
+    out = 0.0
+    previous = 0.0  # the antiderivative vanishes at -1
+    found = False
+    for c in range(sign_fine.shape[0] - 1):
+        if np.signbit(sign_fine[c]) == np.signbit(sign_fine[c + 1]):
+            continue
+        if not found:
+            coefficients = _times(values, to_coefficients)
+            slope = _derivative(coefficients)
+            antiderivative = _times(coefficients, integrate)
+            found = True
+        at_root = chebyshev_value(antiderivative, _root(coefficients, slope, fine_x[c], fine_x[c + 1]))
+        out += abs(at_root - previous)
+        previous = at_root
+    if not found:
+        return abs(total)
+    return out + abs(total - previous)
+
+
+def _move_criteria(
+    tau: FloatArray,
+    qd: FloatArray,
+    weights: FloatArray,
+    to_fine: FloatArray,
+    fine_x: FloatArray,
+    to_coefficients: FloatArray,
+    integrate: FloatArray,
+    signed: FloatArray,
+    absolute: FloatArray,
+    peak: FloatArray,
+) -> None:
+    """Per batch element b, piece p and joint j of node values ``tau[b, p, :, j]`` (and rates
+    ``qd``): the integrals of the power ``tau qd`` and of its absolute value, and the peak |tau|,
+    over [-1, 1]. A joint whose torque is zero at every node (massless) has neither peak nor
+    absolute work; a rate that keeps its sign (rest to rest) is assumed."""
+    n_batch, n_pieces, n_nodes, n_joints = tau.shape
+    for b in numba.prange(n_batch):
+        row = np.empty(n_nodes)
+        power = np.empty(n_nodes)
+        for p in range(n_pieces):
+            for j in range(n_joints):
+                total = 0.0
+                loaded = False
+                for k in range(n_nodes):
+                    row[k] = tau[b, p, k, j]
+                    power[k] = row[k] * qd[b, p, k, j]
+                    total += power[k] * weights[k]
+                    loaded = loaded or row[k] != 0.0  # NaN counts as loaded: it stays NaN
+                signed[b, p, j] = total
+                if not loaded:
+                    absolute[b, p, j] = 0.0
+                    peak[b, p, j] = 0.0
+                    continue
+                fine = _times(row, to_fine)
+                peak[b, p, j] = _peak(row, fine)
+                absolute[b, p, j] = _abs_integral(power, fine, total, fine_x, to_coefficients, integrate)
+
+
+_move_criteria_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(
+    _move_criteria
+)
+_move_criteria_parallel = numba.njit(
+    cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", parallel=True
+)(_move_criteria)
+
+
+def move_criteria(
+    tau: FloatArray, qd: FloatArray, rule: ChebyshevRule
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Integral of the power ``tau qd``, integral of its absolute value, and peak |tau|, over
+    [-1, 1], for every piece and joint.
+
+    Parameters
+    ----------
+    tau, qd : ndarray, shape (..., P, K, n)
+        Node values of torques and rates on each of ``P`` pieces (``qd`` keeps its sign on a piece).
+    rule : ChebyshevRule
+
+    Returns
+    -------
+    signed, absolute, peak : ndarray, shape (..., P, n)
     """
-    fine = np.abs(values @ rule.to_fine if fine is None else fine)
-    best = np.argmax(fine, axis=-1)
-    interior = np.clip(best, 1, fine.shape[-1] - 2)
-    left = np.take_along_axis(fine, (interior - 1)[..., None], axis=-1)[..., 0]
-    mid = np.take_along_axis(fine, interior[..., None], axis=-1)[..., 0]
-    right = np.take_along_axis(fine, (interior + 1)[..., None], axis=-1)[..., 0]
-    # vertex of the parabola through the three samples; only where the peak is interior
-    curvature = left - 2 * mid + right
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vertex = mid - (right - left) ** 2 / (8 * curvature)
-    refined = np.where((best == interior) & (curvature < 0), vertex, mid)
-    return np.asarray(np.maximum(refined, np.abs(values).max(axis=-1)), dtype=np.float64)
+    tau = np.asarray(tau, dtype=float)
+    *batch, n_pieces, n_nodes, n_joints = tau.shape
+    flat_tau = np.ascontiguousarray(tau.reshape(-1, n_pieces, n_nodes, n_joints))
+    flat_qd = np.ascontiguousarray(np.asarray(qd, dtype=float).reshape(flat_tau.shape))
+    out = tuple(np.empty((flat_tau.shape[0], n_pieces, n_joints)) for _ in range(3))
+    rows = flat_tau.shape[0] * n_pieces * n_joints
+    kernel = _move_criteria_parallel if rows >= PARALLEL_ROWS else _move_criteria_serial
+    kernel(
+        flat_tau, flat_qd, rule.weights, rule.to_fine, rule.fine, rule.to_coefficients, rule.integrate, *out
+    )
+    signed, absolute, peak = (a.reshape(*batch, n_pieces, n_joints) for a in out)
+    return signed, absolute, peak
+
+
+def _as_rows(values: FloatArray) -> FloatArray:
+    """Node values (..., K) as a batch of one-piece, one-joint moves (R, 1, K, 1)."""
+    arr = np.asarray(values, dtype=float)
+    return arr.reshape(-1, 1, arr.shape[-1], 1)
+
+
+def peak_abs(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
+    """Largest |f| over [-1, 1] of the interpolant through node values (..., K) -> (...)."""
+    rows = _as_rows(values)
+    return move_criteria(rows, np.zeros_like(rows), rule)[2].reshape(np.shape(values)[:-1])
 
 
 def integral(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
     """Integral over [-1, 1] of the interpolant, (..., K) -> (...)."""
-    return values @ rule.weights
+    return np.asarray(values @ rule.weights, dtype=np.float64)
 
 
-def integral_abs(values: FloatArray, rule: ChebyshevRule, sign_fine: FloatArray | None = None) -> FloatArray:
-    """Integral over [-1, 1] of |f| for the interpolant through node values (..., K) -> (...).
-
-    Where f keeps its sign this is |integral|; elsewhere the interpolant's sign changes are found on
-    the fine grid, polished by Newton steps, and the antiderivative is summed piece by piece.
-    ``sign_fine`` (..., F), when given, is any function with the same sign changes as f on
-    ``rule.fine`` (a torque, for a power whose rate keeps its sign), to save a product.
-    """
-    shape = values.shape[:-1]
-    flat = values.reshape(-1, values.shape[-1])
-    total = flat @ rule.weights
-    out = np.abs(total)
-    fine = (flat @ rule.to_fine) if sign_fine is None else sign_fine.reshape(len(flat), rule.fine.size)
-    negative = np.signbit(fine)
-    rows, cells = np.nonzero(negative[:, 1:] != negative[:, :-1])
-    if rows.size == 0:
-        return out.reshape(shape)
-    coef = flat[rows] @ rule.to_coefficients
-    x0, x1 = rule.fine[cells], rule.fine[cells + 1]
-    f0, f1 = chebyshev_values(coef, x0), chebyshev_values(coef, x1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        root = np.where(f1 != f0, x0 - f0 * (x1 - x0) / (f1 - f0), x0)
-    root = np.clip(np.nan_to_num(root, nan=0.0), x0, x1)
-    deriv = _derivative(coef)
-    for _ in range(3):
-        slope = chebyshev_values(deriv, root)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = chebyshev_values(coef, root) / slope
-        root = np.clip(np.where(np.isfinite(step), root - step, root), x0, x1)
-    at_root = chebyshev_values(coef @ rule.integrate, root)
-    # pieces between consecutive roots of a row; np.nonzero keeps rows grouped and cells ascending
-    first = np.ones(rows.size, dtype=bool)
-    first[1:] = rows[1:] != rows[:-1]
-    previous = np.where(first, 0.0, np.roll(at_root, 1))
-    last = np.ones(rows.size, dtype=bool)
-    last[:-1] = rows[1:] != rows[:-1]
-    pieces = np.abs(at_root - previous) + np.where(last, np.abs(total[rows] - at_root), 0.0)
-    out[rows[first]] = 0.0
-    np.add.at(out, rows, pieces)
-    return out.reshape(shape)
-
-
-def _derivative(coef: FloatArray) -> FloatArray:
-    """Chebyshev coefficients of the derivative, row-wise (R, K) -> (R, K)."""
-    k = coef.shape[-1]
-    out = np.zeros_like(coef)
-    for m in range(k - 2, -1, -1):
-        nxt = out[:, m + 2] if m + 2 < k else 0.0
-        out[:, m] = nxt + 2 * (m + 1) * coef[:, m + 1]
-    out[:, 0] *= 0.5
-    return out
+def integral_abs(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
+    """Integral over [-1, 1] of |f| for the interpolant through node values (..., K) -> (...)."""
+    rows = _as_rows(values)
+    return move_criteria(rows, np.ones_like(rows), rule)[1].reshape(np.shape(values)[:-1])
