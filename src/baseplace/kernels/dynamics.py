@@ -152,7 +152,6 @@ def _rnea_block(
             nz = rot[i, 6] * mx + rot[i, 7] * my + rot[i, 8] * mz
 
 
-@numba.njit(cache=True, parallel=True, nogil=True)
 def _rnea_batch(
     q: FloatArray,
     qd: FloatArray,
@@ -177,6 +176,13 @@ def _rnea_batch(
             q, qd, qdd, start, stop, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
         )
     return tau
+
+
+_rnea_serial = numba.njit(cache=True, nogil=True)(_rnea_batch)
+_rnea_parallel = numba.njit(cache=True, nogil=True, parallel=True)(_rnea_batch)
+#: Samples below which the RNEA runs on one thread: waking the others costs more than it saves
+#: (a PACS step of 5 bases, a single base).
+PARALLEL_SAMPLES = 4096
 
 
 def _dynamic_joints(chain: Chain) -> int:
@@ -210,7 +216,8 @@ def inverse_dynamics(chain: Chain, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) 
     # views, not copies, when the inputs are already contiguous float arrays
     flat = [np.ascontiguousarray(a.reshape(-1, n)) for a in (q_arr, qd_arr, qdd_arr)]
     m = _dynamic_joints(chain)
-    tau = _rnea_batch(
+    kernel = _rnea_parallel if len(flat[0]) >= PARALLEL_SAMPLES else _rnea_serial
+    tau = kernel(
         flat[0],
         flat[1],
         flat[2],

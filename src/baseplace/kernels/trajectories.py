@@ -7,6 +7,7 @@ the corrected Eq. (4): ``c0 = q0, c1 = 0, c2 = 3 (q1 - q0) / T^2, c3 = -2 (q1 - 
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -121,7 +122,35 @@ def sample_pieces(
     """
     times = np.asarray(piece_nodes, dtype=float)
     piece = np.broadcast_to(np.arange(times.shape[0])[:, None], times.shape).ravel()
-    start = np.asarray(q_start, dtype=float)[..., None, :]
-    delta = np.asarray(q_goal, dtype=float)[..., None, :] - start
-    s, ds, dds = normalised_path(profile, times.ravel()[:, None] / duration_s, piece[:, None])
-    return start + delta * s, delta * (ds / duration_s), delta * (dds / duration_s**2)
+    s, ds, dds = normalised_path(profile, times.ravel() / duration_s, piece)
+    start = np.asarray(q_start, dtype=float)
+    goal = np.broadcast_to(np.asarray(q_goal, dtype=float), start.shape)
+    batch, n = start.shape[:-1], start.shape[-1]
+    flat_start = np.ascontiguousarray(start.reshape(-1, n))
+    flat_goal = np.ascontiguousarray(goal.reshape(-1, n))
+    out = tuple(np.empty((flat_start.shape[0], s.size, n)) for _ in range(3))
+    _along_path(flat_start, flat_goal, s, ds / duration_s, dds / duration_s**2, *out)
+    q, qd, qdd = (a.reshape(*batch, s.size, n) for a in out)
+    return q, qd, qdd
+
+
+@numba.njit(cache=True, nogil=True)
+def _along_path(
+    start: FloatArray,
+    goal: FloatArray,
+    s: FloatArray,
+    ds: FloatArray,
+    dds: FloatArray,
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+) -> None:
+    """``q = start + (goal - start) s``, ``qd = (goal - start) ds``, ``qdd = (goal - start) dds``
+    for every batch element (B, n) at every sample (m,), into (B, m, n)."""
+    for b in range(start.shape[0]):
+        for t in range(s.shape[0]):
+            for j in range(start.shape[1]):
+                delta = goal[b, j] - start[b, j]
+                q[b, t, j] = start[b, j] + delta * s[t]
+                qd[b, t, j] = delta * ds[t]
+                qdd[b, t, j] = delta * dds[t]
