@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.spatial.transform import Rotation
 
 from .chain import Chain, FloatArray
 from .kinematics import geometric_jacobian
@@ -25,6 +24,8 @@ def pose_error(tool: FloatArray, target: FloatArray) -> FloatArray:
     finite = np.all(np.isfinite(flat), axis=(-1, -2))
     angular = np.full((len(flat), 3), np.nan)
     if np.any(finite):
+        from scipy.spatial.transform import Rotation  # 0.3 s to import: only for pose targets
+
         angular[finite] = Rotation.from_matrix(flat[finite]).as_rotvec()
     angular = angular.reshape(*r_err.shape[:-2], 3)
     return np.concatenate([linear, angular], axis=-1)

@@ -1,0 +1,117 @@
+"""The exhaustive sweeps and small calls of baseplace, each beside a Python loop over ``pin.rnea``
+on the same number of trajectory samples (measured in the same run, so that the ratio survives a
+noisy machine). Prints figures; asserts nothing.
+
+    .venv/bin/python benchmarks/bench_sweep.py [--repeats 3] [--skip-million]
+
+A "sample" is one (base, configuration, quadrature node of a move) at which the dynamics are
+evaluated. The Pinocchio yardstick is the time a Python loop of ``pin.rnea`` calls takes per
+sample (on the same robot), times the samples of the task: what a plain per-sample loop would
+spend on the dynamics alone, without IK, quadrature or configuration choice.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from helpers import pinocchio_model  # noqa: E402
+
+from baseplace import study  # noqa: E402
+from baseplace.evaluate import configurations  # noqa: E402
+from baseplace.io.taskfile import load_task_file  # noqa: E402
+from baseplace.kernels.trajectories import QUADRATURE_NODES, breakpoints  # noqa: E402
+from baseplace.model.robot import RobotModel  # noqa: E402
+
+
+def median_time(fn: Callable[[], object], repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def pin_seconds_per_sample(robot: RobotModel, n: int = 20_000) -> float:
+    """Seconds per ``pin.rnea`` call in a Python loop, on random states of ``robot``."""
+    import pinocchio as pin
+
+    model = pinocchio_model(robot.chain)
+    data = model.createData()
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.uniform(-3, 3, size=(3, n, robot.n_joints))
+
+    def loop() -> None:
+        for k in range(n):
+            pin.rnea(model, data, q[k], qd[k], qdd[k])
+
+    return median_time(loop, 3) / n
+
+
+def samples(problem: study.PlacementProblem, bases: int) -> int:
+    task = problem.task
+    per_move = QUADRATURE_NODES[task.profile] * (len(breakpoints(task.profile)) - 1)
+    return bases * len(configurations(problem.robot, task)) * len(task.moves) * per_move
+
+
+def row(name: str, wall_s: float, n_samples: int, pin_s: float, extra: str = "") -> None:
+    yardstick = n_samples * pin_s
+    print(
+        f"{name:38} {wall_s:9.3f} s  {n_samples:>13,} samples  pin.rnea loop {yardstick:9.3f} s  "
+        f"ratio {yardstick / wall_s:6.1f}x  {extra}"
+    )
+
+
+def sweep(path: str, repeats: int, max_grid: int = 2_000_000) -> None:
+    problem = load_task_file(ROOT / "examples" / path).problem
+    problem.evaluate(study.sample_bases(problem.space, 5_000))  # compile (cached on disk after a run)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    wall = median_time(lambda: study.run_method(problem, "grid", max_grid=max_grid), repeats)
+    grew = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
+    n = problem.space.size
+    pin_s = pin_seconds_per_sample(problem.robot)
+    extra = f"{wall / n * 1e6:.1f} us/base, peak RSS +{grew:.0f} MB"
+    row(f"{path} grid, {n:,} bases", wall, samples(problem, n), pin_s, extra)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--skip-million", action="store_true", help="leave out Example 1's 1,030,301 bases")
+    args = parser.parse_args()
+    print(f"baseplace sweeps, medians of {args.repeats} (peak RSS of the process at the end)")
+    sweep("example3.yaml", args.repeats)
+    sweep("ur5e_palletizing.yaml", args.repeats)
+    if not args.skip_million:
+        sweep("example1.yaml", 1)
+
+    problem = load_task_file(ROOT / "examples" / "example3.yaml").problem
+    pin_s = pin_seconds_per_sample(problem.robot)
+    base = problem.human_base()
+    problem.evaluate(base)
+    one = median_time(lambda: problem.evaluate(base), 50)
+    row("example3.yaml one-base evaluate", one, samples(problem, 1), pin_s)
+    pacs = median_time(lambda: study.run_method(problem, "pacs", seed=0), args.repeats)
+    evaluations = study.run_method(problem, "pacs", seed=0).result.evaluations
+    row(f"example3.yaml PACS, {evaluations} evaluations", pacs, samples(problem, evaluations), pin_s)
+
+    baseplace = str(Path(sys.executable).with_name("baseplace"))
+    for command in (["robots"], ["--help"]):
+        wall = median_time(lambda c=command: subprocess.run([baseplace, *c], capture_output=True), 5)
+        print(f"{'baseplace ' + ' '.join(command) + ' (start-up)':38} {wall:9.3f} s")
+    print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
+
+
+if __name__ == "__main__":
+    main()
