@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .kernels.chain import FloatArray
+from .kernels.chain import FloatArray, turns_about_base_vertical
 from .kernels.criteria import energy_and_index, joint_criteria, pacs_t_cost, piece_times
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
@@ -242,6 +242,10 @@ class _Setup:
     def labels(self) -> tuple[str, ...]:
         return configurations(self.robot, self.task)
 
+    @property
+    def yaw_symmetric(self) -> bool:
+        return turns_about_base_vertical(self.robot.chain)
+
     def chunk(self, bases: FloatArray) -> dict[str, np.ndarray]:
         """Every :class:`Evaluation` array for one chunk of bases (N, d)."""
         robot, task = self.robot, self.task
@@ -256,7 +260,16 @@ class _Setup:
         durations = np.array([m.duration_s for m in task.moves])
         peak_rate = (np.abs(delta) * rate_factor / durations[None, :, None, None]).max(axis=1)
 
-        move_work, joint_energy, absolute, peak = self._move_criteria(q_start, q_goal)
+        # the dynamics of a base that differs from an earlier one of the chunk by its yaw alone
+        # are that one's (exact symmetry): computed once, shared
+        if self.yaw_symmetric:
+            source = _yaw_sources(bases, q_start, delta, robot.revolute)
+        else:
+            source = np.arange(n_bases)
+        computed = np.flatnonzero(source == np.arange(n_bases))
+        criteria = self._move_criteria(q_start[computed], q_goal[computed])
+        at = np.searchsorted(computed, source)
+        move_work, joint_energy, absolute, peak = (c[at] for c in criteria)
         ej = list(self.energy_joints)
         energy, index_ed = energy_and_index(joint_energy[..., ej])
         critic_torque = peak[..., self.critic_joint]
@@ -318,7 +331,30 @@ class _Setup:
         self, q_start: FloatArray, q_goal: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Per-move signed work (N, M, k, n), and over the cycle the per-joint energy, absolute
-        work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n)."""
+        work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n); NaN for a
+        configuration with no IK solution at some point, whose dynamics are skipped."""
+        solved = np.isfinite(q_start).all(axis=(1, 3)) & np.isfinite(q_goal).all(axis=(1, 3))  # (N, k)
+        if solved.all():
+            return self._solved_criteria(q_start, q_goal)
+        base, config = np.nonzero(solved)
+        # the solved (base, configuration) pairs as bases of one configuration each: (V, M, 1, n)
+        parts = self._solved_criteria(
+            q_start[base, :, config][:, :, None], q_goal[base, :, config][:, :, None]
+        )
+        n_bases, n_moves, k, n = q_start.shape
+        move_work = np.full((n_bases, n_moves, k, n), np.nan)
+        move_work[base, :, config] = parts[0][:, :, 0]
+        per_cycle = []
+        for part in parts[1:]:
+            full = np.full((n_bases, k, n), np.nan)
+            full[base, config] = part[:, 0]
+            per_cycle.append(full)
+        return move_work, per_cycle[0], per_cycle[1], per_cycle[2]
+
+    def _solved_criteria(
+        self, q_start: FloatArray, q_goal: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """:meth:`_move_criteria` of configurations that all have their joint ends."""
         robot, task, rule = self.robot, self.task, self.rule
         n_bases, n_moves, k, n = q_start.shape
         move_work = np.empty((n_bases, n_moves, k, n))
@@ -378,6 +414,36 @@ class _Setup:
             outside = ((q < low - 1e-9) | (q > high + 1e-9)).any(axis=1)  # (N, k, n)
         range_joint = np.where(outside.any(axis=-1), np.argmax(outside, axis=-1), -1)
         return q, reason.astype(np.int64), range_joint
+
+
+#: Joint angles [rad] closer than this count as the same when bases share their dynamics.
+SAME_ANGLE_RAD = 1e-12
+
+
+def _yaw_sources(
+    bases: FloatArray, q_start: FloatArray, delta: FloatArray, revolute: NDArray[np.bool_]
+) -> NDArray[np.intp]:
+    """For each base (N,), the first base of the chunk whose dynamics it shares (itself if none).
+
+    Two bases share their dynamics when they stand at the same (x, y, z) and, on every
+    configuration, joints 2..n start at the same angles (revolute ones up to whole turns) and
+    every joint moves by the same amount over every move: then only joint 1's angle differs, by the
+    yaw, and the arm moves the same way in the world (the robot must turn its joint 1 about the
+    vertical through the base origin). A limited joint that takes another turn at some yaw, or a
+    configuration reachable at one yaw only, makes the bases differ.
+    """
+    n = len(bases)
+    if bases.shape[1] < 4 or n < 2:
+        return np.arange(n)
+    _, first, group = np.unique(bases[:, :3], axis=0, return_index=True, return_inverse=True)
+    reference = first[group.ravel()]
+    start_gap = q_start[..., 1:] - q_start[reference][..., 1:]
+    start_gap = np.where(revolute[1:], wrap_angle(start_gap), start_gap)
+    mine = np.concatenate([q_start, delta], axis=-1).reshape(n, -1)
+    gaps = np.concatenate([start_gap, delta - delta[reference]], axis=-1).reshape(n, -1)
+    close = np.abs(np.nan_to_num(gaps, nan=0.0)) <= SAME_ANGLE_RAD
+    alike = np.isnan(mine) == np.isnan(mine[reference])  # the same configurations unsolved
+    return np.where(close.all(axis=-1) & alike.all(axis=-1), reference, np.arange(n))
 
 
 def _choose_configuration(
