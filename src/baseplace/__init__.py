@@ -1,5 +1,7 @@
 """baseplace: where to put an industrial arm's base so that its moves cost the least energy."""
 
+__version__ = "0.1.0"  # before the imports: the sweep store records it
+
 from .model.registry import BUILTIN_ROBOTS, load_robot
 from .model.robot import IKResult, RobotModel
 from .model.task import Criterion, Move, Task
@@ -18,4 +20,3 @@ __all__ = [
     "load_robot",
     "run_method",
 ]
-__version__ = "0.1.0"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ..kernels.reasons import Reason
@@ -54,12 +56,32 @@ def sample_bases(space: SearchSpace, n: int) -> FloatArray:
 
 
 def check_grid_size(problem: PlacementProblem, max_grid: int = DEFAULT_MAX_GRID) -> None:
-    """Refuse an exhaustive search over more than ``max_grid`` bases, saying how many there are."""
+    """Refuse an exhaustive search over more than ``max_grid`` bases, saying how many there are
+    and how long they would take at a rate measured on a sample of them."""
     n = problem.space.size
     if n > max_grid:
+        rate = seconds_per_base(problem)
         raise InputError(
             problem.source,
             "search",
             f"the exhaustive search would evaluate {n:,} bases ({problem.space.describe()}), more than "
-            f"the limit of {max_grid:,}; coarsen the ranges or raise --max-grid",
+            f"the limit of {max_grid:,}; at the {1e6 * rate:.0f} us per base measured here that is about "
+            f"{_duration(n * rate)}; coarsen the ranges or raise --max-grid",
         )
+
+
+def seconds_per_base(problem: PlacementProblem, sample: int = 512) -> float:
+    """Wall time per base of an exhaustive pass, measured on about ``sample`` bases of the space."""
+    bases = sample_bases(problem.space, sample)
+    problem.evaluate(bases[:2])  # compiled code loads on the first call
+    start = time.perf_counter()
+    problem.evaluate(bases)
+    return (time.perf_counter() - start) / len(bases)
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -14,6 +16,7 @@ from ..model.task import Criterion
 from ..search import SearchSpace
 from .problem import FloatArray, PlacementProblem, Progress, quiet
 from .remote import Remote, local_evaluator, sweep_chunk
+from .store import ARRAYS, SweepStore
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,6 +84,7 @@ def cost_maps(
     criterion: Criterion | None = None,
     progress: Progress = quiet,
     remote: Remote | None = None,
+    store: str | Path | None = None,
 ) -> CostMaps:
     """Evaluate every base of the search space on every configuration (see :class:`CostMaps`).
 
@@ -95,6 +99,10 @@ def cost_maps(
     remote : Remote, optional
         A Dask cluster: the bases go there, ``remote.block`` of them per round trip; the maps
         are the same.
+    store : path, optional
+        A folder to stream the maps into (:class:`~.store.SweepStore`): memory stays bounded
+        whatever the space's size, and a sweep stopped at any moment resumes there, with the same
+        maps. The maps returned are then memory maps of its files.
 
     Returns
     -------
@@ -106,33 +114,33 @@ def cost_maps(
     labels = configurations(problem.robot, problem.task)
     tasks = [replace(problem.task, configuration=label) for label in labels]
     run = local_evaluator() if remote is None else remote.evaluator()
-    chunk = sweep_chunk(problem.robot, tasks[0]) if remote is None else remote.block(problem.robot, tasks[0])
+    step = sweep_chunk(problem.robot, tasks[0])
+    chunk = step if remote is None else remote.block(problem.robot, tasks[0])  # whole steps
     k, n = len(labels), space.size
-    fields = {
-        name: np.full((k, n), np.nan)
-        for name in ("index_ed", "energy_j", "absolute_work_j", "critic_torque_nm")
-    }
-    feasible = np.zeros((k, n), dtype=bool)
-    reason = np.zeros((k, n), dtype=np.int64)
+    disk = None if store is None else SweepStore(store, problem, criterion, labels, step)
+    arrays: dict[str, NDArray[Any]]
+    if disk is not None:
+        arrays = dict(disk.arrays)
+    else:
+        arrays = {name: np.full((k, n), blank, dtype=dtype) for name, (dtype, blank) in ARRAYS.items()}
     plain = criterion.with_kind("index-ed")
-    done = 0
     for start in range(0, n, chunk):
         stop = min(start + chunk, n)
+        if disk is not None and disk.is_done(start, stop):
+            progress(stop, n, "bases evaluated (resumed)")
+            continue
         bases = space.bases(space.unravel(np.arange(start, stop)))
         for c, task in enumerate(tasks):
             ev = run(problem.robot, task, bases, plain)
-            feasible[c, start:stop] = ev.feasible
-            reason[c, start:stop] = ev.reason
-            for name, arr in fields.items():
-                arr[c, start:stop] = getattr(ev, name)
-            done += stop - start
-            progress(done // k, n, "bases evaluated")
+            for name, array in arrays.items():
+                array[c, start:stop] = getattr(ev, name)
+            progress(start + (stop - start) * (c + 1) // k, n, "bases evaluated")
+        if disk is not None:
+            disk.finish(start, stop)
     shape = (k, *space.shape)
     return CostMaps(
         space=space,
         labels=labels,
-        feasible=feasible.reshape(shape),
-        reason=reason.reshape(shape),
         wall_s=time.perf_counter() - t0,
-        **{name: arr.reshape(shape) for name, arr in fields.items()},
+        **{name: array.reshape(shape) for name, array in arrays.items()},
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shutil
 from typing import Any
 
 import numpy as np
@@ -21,14 +22,15 @@ def cmd_map(args: argparse.Namespace) -> int:
     problem = tf.problem
     study.check_grid_size(problem, args.max_grid)
     study.check_reachable(problem, criterion)
+    out = out_dir(args, default="out/map")
+    assert out is not None
+    store = out / "map.sweep"  # the sweep streams here: run again after a stop, it resumes
     with study.connect(args.dask) as remote:
         progress = make_progress(args, "exhaustive map")
-        maps = study.cost_maps(problem, criterion, progress, remote=remote)
+        maps = study.cost_maps(problem, criterion, progress, remote=remote, store=store)
         progress.done()
     cost, choice = maps.cost(criterion)
     best_base, best_cost = maps.best(criterion)
-    out = out_dir(args, default="out/map")
-    assert out is not None
     space = tf.space
     arrays: dict[str, Any] = {
         f"{name}_values": vals for name, vals in zip(space.names, space.values, strict=True)
@@ -52,14 +54,17 @@ def cmd_map(args: argparse.Namespace) -> int:
     if np.all(np.isfinite(best_base)):
         markers.append(("Exhaustive optimum", best_base))
     written += surface_figure(tf, maps, criterion, cost_words(criterion), markers, out, "map")
+    evaluations, wall_s = maps.evaluations, maps.wall_s
+    del maps  # memory maps of the sweep's files, whose data is in map.npz now
+    shutil.rmtree(store, ignore_errors=True)
     feasible_share = float(np.isfinite(cost).mean())
     document = {
         "task": task_summary(tf),
         "criterion": criterion.kind,
         "gamma": criterion.gamma,
         "shape": list(space.shape),
-        "evaluations": maps.evaluations,
-        "wall_s": maps.wall_s,
+        "evaluations": evaluations,
+        "wall_s": wall_s,
         "feasible_fraction": feasible_share,
         **{("best_" + k): v for k, v in reports.base_record(best_base).items()},
         "best_cost": best_cost,
@@ -68,7 +73,7 @@ def cmd_map(args: argparse.Namespace) -> int:
     text = "\n".join(
         [
             task_line(tf),
-            f"{criterion.label} at all {space.size:,} bases in {maps.wall_s:.1f} s; "
+            f"{criterion.label} at all {space.size:,} bases in {wall_s:.1f} s; "
             f"{100 * feasible_share:.1f}% of them can do the task",
             f"Optimum: O_B = {reports.format_base(best_base)}, {criterion.label} = {best_cost:.6g}",
         ]

@@ -1,0 +1,120 @@
+"""Sweeps streamed to disk: stopped at any moment (an exception, SIGTERM, SIGKILL) and run again,
+they resume and end with the maps of an uninterrupted run; another problem's folder is refused."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import MINIMAL_TASK
+
+import baseplace as bp
+from baseplace import study
+from baseplace.cli import main
+from baseplace.search import SearchSpace
+from baseplace.study.store import ARRAYS
+
+ARM = bp.load_robot("paper-arm")
+TASK = bp.Task((bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
+# 101 x 101 bases: two steps of 8,192 and a tail
+PROBLEM = bp.PlacementProblem(
+    ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.02:1", "y": "-1:0.02:1", "z": 0})
+)
+
+
+def assert_same_maps(a: study.CostMaps, b: study.CostMaps) -> None:
+    for name in ARRAYS:
+        np.testing.assert_array_equal(
+            np.asarray(getattr(a, name)), np.asarray(getattr(b, name)), err_msg=name
+        )
+
+
+def test_a_stored_sweep_equals_one_in_memory(tmp_path: Path) -> None:
+    assert_same_maps(study.cost_maps(PROBLEM, store=tmp_path / "sweep"), study.cost_maps(PROBLEM))
+    assert (tmp_path / "sweep" / "manifest.json").is_file()
+
+
+def test_a_stopped_sweep_resumes_where_it_stopped(tmp_path: Path) -> None:
+    steps: list[int] = []
+
+    def stop_after_the_first_step(done: int, total: int, note: str) -> None:
+        steps.append(done)
+        if len(steps) == 4:  # one step of 4 configurations
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.cost_maps(PROBLEM, progress=stop_after_the_first_step, store=tmp_path / "sweep")
+    notes: list[str] = []
+    resumed = study.cost_maps(PROBLEM, progress=lambda d, t, n: notes.append(n), store=tmp_path / "sweep")
+    assert notes.count("bases evaluated (resumed)") == 0  # the first step was not finished: redone
+    assert_same_maps(resumed, study.cost_maps(PROBLEM))
+
+
+def test_a_sweep_with_finished_steps_skips_them(tmp_path: Path) -> None:
+    calls: list[str] = []
+
+    def stop_in_the_second_step(done: int, total: int, note: str) -> None:
+        calls.append(note)
+        if len(calls) == 6:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.cost_maps(PROBLEM, progress=stop_in_the_second_step, store=tmp_path / "sweep")
+    notes: list[str] = []
+    resumed = study.cost_maps(PROBLEM, progress=lambda d, t, n: notes.append(n), store=tmp_path / "sweep")
+    assert notes.count("bases evaluated (resumed)") == 1
+    assert_same_maps(resumed, study.cost_maps(PROBLEM))
+
+
+def test_another_problems_folder_is_refused(tmp_path: Path) -> None:
+    study.cost_maps(PROBLEM, store=tmp_path / "sweep")
+    before = {p.name: p.read_bytes() for p in (tmp_path / "sweep").iterdir()}
+    other = bp.PlacementProblem(ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.5:1", "y": 0, "z": 0}))
+    with pytest.raises(study.InputError, match="holds a sweep of another problem"):
+        study.cost_maps(other, store=tmp_path / "sweep")
+    assert {p.name: p.read_bytes() for p in (tmp_path / "sweep").iterdir()} == before
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_map_killed_and_run_again_gives_the_uninterrupted_map(tmp_path: Path, sig: int) -> None:
+    task = tmp_path / "task.yaml"
+    task.write_text(MINIMAL_TASK)  # 40,401 bases: five steps
+    command = [sys.executable, "-m", "baseplace.cli", "map", str(task), "--quiet"]
+    whole = subprocess.run([*command, "--out", str(tmp_path / "whole")], capture_output=True, timeout=300)
+    assert whole.returncode == 0, whole.stderr
+    out = tmp_path / "killed"
+    run = subprocess.Popen([*command, "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    done = out / "map.sweep" / "done.npy"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and run.poll() is None:
+        if done.exists() and np.load(done, mmap_mode="r").any():
+            os.kill(run.pid, sig)
+            break
+        time.sleep(0.02)
+    run.wait(timeout=60)
+    assert run.returncode != 0, "the run ended before it could be stopped"
+    assert not (out / "map.npz").exists()
+    again = subprocess.run([*command, "--out", str(out)], capture_output=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    a, b = np.load(tmp_path / "whole" / "map.npz"), np.load(out / "map.npz")
+    assert a.files == b.files
+    for name in a.files:
+        np.testing.assert_array_equal(b[name], a[name], err_msg=name)
+    assert not (out / "map.sweep").exists()
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_a_grid_too_large_is_refused_with_its_expected_time(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    task = tmp_path / "task.yaml"
+    task.write_text(MINIMAL_TASK)
+    assert main(["map", str(task), "--max-grid", "1000"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "40,401 bases" in err[0] and "us per base measured here that is about" in err[0]
