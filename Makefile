@@ -40,6 +40,7 @@ test-min: $(MIN_STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_dynamics.py
 	$(BIN)/python benchmarks/bench_search.py
+	$(BIN)/python benchmarks/bench_sweep.py
 
 clean:
 	rm -rf $(VENV) $(MIN_VENV) out .pytest_cache .mypy_cache .ruff_cache .hypothesis
