@@ -16,11 +16,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .kernels.chain import FloatArray, turns_about_base_vertical
-from .kernels.criteria import energy_and_index, joint_criteria, pacs_t_cost, piece_times
+from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
+from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
 from .kernels.spatial import rot_z, wrap_angle
-from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor, sample_pieces
+from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
 from .model.ik import carry_turns
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
@@ -364,11 +365,12 @@ class _Setup:
         for m, move in enumerate(task.moves):
             cuts = breakpoints(task.profile) * move.duration_s
             times = piece_times(cuts, rule)  # (P, K)
-            q, qd, qdd = sample_pieces(task.profile, q_start[:, m], q_goal[:, m], move.duration_s, times)
             payload = task.payload_kg if move.payload_kg is None else move.payload_kg
-            tau = robot.with_payload(payload).inverse_dynamics(q, qd, qdd)  # (N, k, P*K, n)
-            shape = (n_bases, k, *times.shape, n)
-            crit = joint_criteria(tau.reshape(shape), qd.reshape(shape), np.diff(cuts), rule)
+            chain = robot.with_payload(payload).chain
+            pieces = move_criteria_of_paths(
+                chain, task.profile, q_start[:, m], q_goal[:, m], move.duration_s, times, rule
+            )  # (N, k, P, n) each
+            crit = over_the_move(*pieces, np.diff(cuts))
             move_work[:, m] = crit.signed_work_j
             absolute += crit.absolute_work_j
             if self.criterion.energy == "absolute":

@@ -49,12 +49,16 @@ def joint_criteria(
     -------
     JointCriteria
     """
+    pieces = move_criteria(np.asarray(tau, dtype=float), np.asarray(qd, dtype=float), rule)
+    return over_the_move(*pieces, piece_durations_s)
+
+
+def over_the_move(
+    signed: FloatArray, absolute: FloatArray, peak: FloatArray, piece_durations_s: ArrayLike
+) -> JointCriteria:
+    """A move's criteria from its pieces' (..., P, n), each integrated over [-1, 1]."""
     half = 0.5 * np.asarray(piece_durations_s, dtype=float)[:, None]  # dt = half dx
-    signed, absolute, peak = move_criteria(np.asarray(tau, dtype=float), np.asarray(qd, dtype=float), rule)
-    signed = (signed * half).sum(axis=-2)
-    absolute = (absolute * half).sum(axis=-2)
-    peak = peak.max(axis=-2)
-    return JointCriteria(signed, absolute, peak)
+    return JointCriteria((signed * half).sum(axis=-2), (absolute * half).sum(axis=-2), peak.max(axis=-2))
 
 
 def piece_times(breakpoints_s: ArrayLike, rule: ChebyshevRule) -> FloatArray:

@@ -13,6 +13,7 @@ exerts on body ``i``, expressed in body frame ``i``.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
@@ -24,7 +25,7 @@ _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
 
 @numba.njit(cache=True, fastmath={"contract"}, nogil=True)
-def _rnea_block(
+def rnea_block(
     q: FloatArray,
     qd: FloatArray,
     qdd: FloatArray,
@@ -172,7 +173,7 @@ def _rnea_batch(
     for b in numba.prange(blocks):
         start = b * _BLOCK
         stop = min(start + _BLOCK, samples)
-        _rnea_block(
+        rnea_block(
             q, qd, qdd, start, stop, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
         )
     return tau
@@ -215,12 +216,28 @@ def inverse_dynamics(chain: Chain, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) 
     shape = q_arr.shape
     # views, not copies, when the inputs are already contiguous float arrays
     flat = [np.ascontiguousarray(a.reshape(-1, n)) for a in (q_arr, qd_arr, qdd_arr)]
-    m = _dynamic_joints(chain)
+    *model, armature = rnea_arrays(chain)
     kernel = _rnea_parallel if len(flat[0]) >= PARALLEL_SAMPLES else _rnea_serial
-    tau = kernel(
-        flat[0],
-        flat[1],
-        flat[2],
+    tau = kernel(flat[0], flat[1], flat[2], *model)
+    if np.any(armature):
+        add_armature(tau, flat[2], armature)
+    return np.asarray(tau.reshape(shape), dtype=np.float64)
+
+
+@numba.njit(cache=True, nogil=True)
+def add_armature(tau: FloatArray, qdd: FloatArray, armature: FloatArray) -> None:
+    """``tau += armature * qdd`` for samples (m, n): the drives' reflected rotor inertia."""
+    for t in range(tau.shape[0]):
+        for j in range(tau.shape[1]):
+            tau[t, j] += armature[j] * qdd[t, j]
+
+
+def rnea_arrays(chain: Chain) -> tuple[Any, ...]:
+    """The chain as the compiled RNEA takes it: joint offsets, placements (rotations row-major),
+    prismatic flags, masses, centres of mass, inertias of the loaded bodies only (up to the last
+    with mass), the base's acceleration ``-gravity``, and every joint's armature."""
+    m = _dynamic_joints(chain)
+    return (
         np.ascontiguousarray(chain.joint_offset[:m]),
         np.ascontiguousarray(chain.joint_rotation[:m].reshape(m, 9)),
         np.ascontiguousarray(chain.joint_translation[:m]),
@@ -228,8 +245,6 @@ def inverse_dynamics(chain: Chain, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) 
         np.ascontiguousarray(chain.mass[:m]),
         np.ascontiguousarray(chain.com[:m]),
         np.ascontiguousarray(chain.inertia[:m].reshape(m, 9)),
-        -chain.gravity,
+        np.ascontiguousarray(-chain.gravity),
+        np.ascontiguousarray(chain.armature, dtype=float),
     )
-    if np.any(chain.armature):
-        tau += flat[2] * chain.armature
-    return np.asarray(tau.reshape(shape), dtype=np.float64)

@@ -201,6 +201,45 @@ def _abs_integral(
     return out + abs(total - previous)
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
+def element_criteria(
+    tau: FloatArray,
+    qd: FloatArray,
+    weights: FloatArray,
+    to_fine: FloatArray,
+    fine_x: FloatArray,
+    to_coefficients: FloatArray,
+    integrate: FloatArray,
+    signed: FloatArray,
+    absolute: FloatArray,
+    peak: FloatArray,
+) -> None:
+    """For one batch element's node values ``tau[p, :, j]`` and rates ``qd`` (P, K, n): per piece
+    and joint (P, n) the integrals of the power ``tau qd`` and of its absolute value, and the peak
+    |tau|, over [-1, 1]. A joint whose torque is zero at every node (massless) has neither peak
+    nor absolute work; a rate that keeps its sign (rest to rest) is assumed."""
+    n_pieces, n_nodes, n_joints = tau.shape
+    row = np.empty(n_nodes)
+    power = np.empty(n_nodes)
+    for p in range(n_pieces):
+        for j in range(n_joints):
+            total = 0.0
+            loaded = False
+            for k in range(n_nodes):
+                row[k] = tau[p, k, j]
+                power[k] = row[k] * qd[p, k, j]
+                total += power[k] * weights[k]
+                loaded = loaded or row[k] != 0.0  # NaN counts as loaded: it stays NaN
+            signed[p, j] = total
+            if not loaded:
+                absolute[p, j] = 0.0
+                peak[p, j] = 0.0
+                continue
+            fine = _times(row, to_fine)
+            peak[p, j] = _peak(row, fine)
+            absolute[p, j] = _abs_integral(power, fine, total, fine_x, to_coefficients, integrate)
+
+
 def _move_criteria(
     tau: FloatArray,
     qd: FloatArray,
@@ -213,31 +252,20 @@ def _move_criteria(
     absolute: FloatArray,
     peak: FloatArray,
 ) -> None:
-    """Per batch element b, piece p and joint j of node values ``tau[b, p, :, j]`` (and rates
-    ``qd``): the integrals of the power ``tau qd`` and of its absolute value, and the peak |tau|,
-    over [-1, 1]. A joint whose torque is zero at every node (massless) has neither peak nor
-    absolute work; a rate that keeps its sign (rest to rest) is assumed."""
-    n_batch, n_pieces, n_nodes, n_joints = tau.shape
-    for b in numba.prange(n_batch):
-        row = np.empty(n_nodes)
-        power = np.empty(n_nodes)
-        for p in range(n_pieces):
-            for j in range(n_joints):
-                total = 0.0
-                loaded = False
-                for k in range(n_nodes):
-                    row[k] = tau[b, p, k, j]
-                    power[k] = row[k] * qd[b, p, k, j]
-                    total += power[k] * weights[k]
-                    loaded = loaded or row[k] != 0.0  # NaN counts as loaded: it stays NaN
-                signed[b, p, j] = total
-                if not loaded:
-                    absolute[b, p, j] = 0.0
-                    peak[b, p, j] = 0.0
-                    continue
-                fine = _times(row, to_fine)
-                peak[b, p, j] = _peak(row, fine)
-                absolute[b, p, j] = _abs_integral(power, fine, total, fine_x, to_coefficients, integrate)
+    """:func:`element_criteria` of every batch element of (B, P, K, n) node values."""
+    for b in numba.prange(tau.shape[0]):
+        element_criteria(
+            tau[b],
+            qd[b],
+            weights,
+            to_fine,
+            fine_x,
+            to_coefficients,
+            integrate,
+            signed[b],
+            absolute[b],
+            peak[b],
+        )
 
 
 _move_criteria_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(

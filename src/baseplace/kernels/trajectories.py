@@ -134,6 +134,13 @@ def sample_pieces(
     return q, qd, qdd
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"contract"})
+def along_path(start: float, delta: float, s: float, ds: float, dds: float) -> tuple[float, float, float]:
+    """Position, rate and acceleration of one joint at one sample of a path ``start + delta s(u)``:
+    the one place every compiled kernel computes them."""
+    return start + delta * s, delta * ds, delta * dds
+
+
 @numba.njit(cache=True, nogil=True)
 def _along_path(
     start: FloatArray,
@@ -151,6 +158,4 @@ def _along_path(
         for t in range(s.shape[0]):
             for j in range(start.shape[1]):
                 delta = goal[b, j] - start[b, j]
-                q[b, t, j] = start[b, j] + delta * s[t]
-                qd[b, t, j] = delta * ds[t]
-                qdd[b, t, j] = delta * dds[t]
+                q[b, t, j], qd[b, t, j], qdd[b, t, j] = along_path(start[b, j], delta, s[t], ds[t], dds[t])

@@ -1,0 +1,147 @@
+"""One move at many bases, fused: joint path -> inverse dynamics -> work and peak torque.
+
+Per batch element (a base on one configuration) the kernel samples the rest-to-rest path at the
+move's quadrature nodes, runs the recursive Newton–Euler pass on them and integrates the result,
+all in a few hundred floats of its own: no array of the whole batch's trajectories or torques is
+ever made. The pieces are the same compiled functions the separate kernels use
+(:func:`~baseplace.kernels.dynamics.inverse_dynamics`,
+:func:`~baseplace.kernels.quadrature.move_criteria`), so each formula has one home.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import cast
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .chain import Chain, FloatArray
+from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block
+from .quadrature import ChebyshevRule, element_criteria
+from .trajectories import along_path, normalised_path
+
+
+def _fused(
+    q_start: FloatArray,
+    q_goal: FloatArray,
+    s: FloatArray,
+    ds: FloatArray,
+    dds: FloatArray,
+    n_pieces: int,
+    offset: FloatArray,
+    place_r: FloatArray,
+    place_p: FloatArray,
+    prismatic: NDArray[np.bool_],
+    mass: FloatArray,
+    com: FloatArray,
+    inertia: FloatArray,
+    accel0: FloatArray,
+    armature: FloatArray,
+    weights: FloatArray,
+    to_fine: FloatArray,
+    fine_x: FloatArray,
+    to_coefficients: FloatArray,
+    integrate: FloatArray,
+    signed: FloatArray,
+    absolute: FloatArray,
+    peak: FloatArray,
+) -> None:
+    """Per batch element b of joint ends (B, n): the criteria (B, P, n) of the move whose
+    normalised path ``s, ds, dds`` (T = P K samples, rates already divided by the duration) runs
+    from ``q_start[b]`` to ``q_goal[b]``."""
+    n_batch, n = q_start.shape
+    samples = s.shape[0]
+    n_nodes = samples // n_pieces
+    for b in numba.prange(n_batch):
+        q = np.empty((samples, n))
+        qd = np.empty((samples, n))
+        qdd = np.empty((samples, n))
+        tau = np.zeros((samples, n))
+        for j in range(n):
+            delta = q_goal[b, j] - q_start[b, j]
+            for t in range(samples):
+                q[t, j], qd[t, j], qdd[t, j] = along_path(q_start[b, j], delta, s[t], ds[t], dds[t])
+        rnea_block(
+            q, qd, qdd, 0, samples, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
+        )
+        add_armature(tau, qdd, armature)
+        element_criteria(
+            tau.reshape(n_pieces, n_nodes, n),
+            qd.reshape(n_pieces, n_nodes, n),
+            weights,
+            to_fine,
+            fine_x,
+            to_coefficients,
+            integrate,
+            signed[b],
+            absolute[b],
+            peak[b],
+        )
+
+
+_fused_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(_fused)
+_fused_parallel = numba.njit(
+    cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", parallel=True
+)(_fused)
+
+
+def move_criteria_of_paths(
+    chain: Chain,
+    profile: str,
+    q_start: FloatArray,
+    q_goal: FloatArray,
+    duration_s: float,
+    piece_nodes: FloatArray,
+    rule: ChebyshevRule,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Signed work, absolute work and peak torque on each piece of a move, for many joint ends.
+
+    Parameters
+    ----------
+    chain : Chain
+        The robot with the move's payload.
+    profile : str
+    q_start, q_goal : ndarray, shape (..., n)
+        Joint ends of the move [rad or m].
+    duration_s : float
+    piece_nodes : ndarray, shape (P, K)
+        Sample times [s] of each smooth piece (Chebyshev–Lobatto nodes of ``rule``).
+    rule : ChebyshevRule
+
+    Returns
+    -------
+    signed, absolute, peak : ndarray, shape (..., P, n)
+        Over [-1, 1] of each piece (multiply the works by half the piece's duration); as
+        :func:`~baseplace.kernels.quadrature.move_criteria` of the sampled torques.
+    """
+    n_pieces, n_nodes = piece_nodes.shape
+    piece = np.repeat(np.arange(n_pieces), n_nodes)
+    s, ds, dds = normalised_path(profile, piece_nodes.ravel() / duration_s, piece)
+    start = np.asarray(q_start, dtype=float)
+    batch, n = start.shape[:-1], start.shape[-1]
+    flat_start = np.ascontiguousarray(start.reshape(-1, n))
+    flat_goal = np.ascontiguousarray(
+        np.broadcast_to(np.asarray(q_goal, dtype=float), start.shape).reshape(-1, n)
+    )
+    out = tuple(np.empty((flat_start.shape[0], n_pieces, n)) for _ in range(3))
+    parallel = flat_start.shape[0] * s.size >= PARALLEL_SAMPLES
+    kernel = cast(Callable[..., None], _fused_parallel if parallel else _fused_serial)
+    kernel(
+        flat_start,
+        flat_goal,
+        np.ascontiguousarray(s, dtype=float),
+        np.ascontiguousarray(ds / duration_s, dtype=float),
+        np.ascontiguousarray(dds / duration_s**2, dtype=float),
+        n_pieces,
+        *rnea_arrays(chain),
+        rule.weights,
+        rule.to_fine,
+        rule.fine,
+        rule.to_coefficients,
+        rule.integrate,
+        *out,
+    )
+    signed, absolute, peak = (a.reshape(*batch, n_pieces, n) for a in out)
+    return signed, absolute, peak
