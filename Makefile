@@ -44,3 +44,4 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) $(MIN_VENV) out .pytest_cache .mypy_cache .ruff_cache .hypothesis
+	find src -name "*.nbi" -delete -o -name "*.nbc" -delete  # numba caches: a callee's edit does not renew its callers'

@@ -10,12 +10,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .kernels.chain import FloatArray, turns_about_base_vertical
+from .kernels.chain import Chain, FloatArray, turns_about_base_vertical
 from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
@@ -189,45 +190,39 @@ def evaluate(
     -------
     Evaluation
     """
+    return _prepare(robot, task, criterion, n_nodes).evaluate(bases, chunk_size)
+
+
+def make_objective(
+    robot: RobotModel,
+    task: Task,
+    criterion: Criterion | None = None,
+    *,
+    n_nodes: int | None = None,
+    chunk_size: int | None = None,
+) -> Callable[[FloatArray], FloatArray]:
+    """A batched cost function ``bases (N, d) -> cost (N,)`` for the search strategies.
+
+    What does not depend on the bases (the payload of every move, the quadrature rule) is
+    prepared once, not at every call: a search calls it with a few bases at a time.
+    """
+    setup = _prepare(robot, task, criterion, n_nodes)
+
+    def objective(bases: FloatArray) -> FloatArray:
+        return setup.evaluate(bases, chunk_size).cost
+
+    return objective
+
+
+def _prepare(robot: RobotModel, task: Task, criterion: Criterion | None, n_nodes: int | None) -> _Setup:
     criterion = criterion or Criterion()
-    base_arr = np.asarray(bases, dtype=float)
-    if base_arr.ndim != 2 or base_arr.shape[1] not in (3, 4):
-        raise ValueError(f"bases: expected shape (N, 3) or (N, 4), got {base_arr.shape}")
     energy_joints = criterion.energy_joints or robot.energy_joints
     critic = robot.critic_joint if criterion.critic_joint is None else criterion.critic_joint
     for j in (*energy_joints, critic):
         if not 0 <= j < robot.n_joints:
             raise ValueError(f"criterion: joint {j + 1} does not exist on {robot.name}")
-    setup = _Setup(
-        robot,
-        task,
-        criterion,
-        tuple(energy_joints),
-        critic,
-        chebyshev_rule(n_nodes or QUADRATURE_NODES[task.profile]),
-    )
-    step = max(chunk_bases(robot, task) if chunk_size is None else chunk_size, 1)
-    parts = [setup.chunk(base_arr[i : i + step]) for i in range(0, max(len(base_arr), 1), step)]
-    fields = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
-    return Evaluation(
-        bases=base_arr,
-        criterion=criterion,
-        labels=setup.labels,
-        energy_joints=setup.energy_joints,
-        critic_joint=critic,
-        **fields,
-    )
-
-
-def make_objective(
-    robot: RobotModel, task: Task, criterion: Criterion | None = None, **options: int
-) -> Callable[[FloatArray], FloatArray]:
-    """A batched cost function ``bases (N, d) -> cost (N,)`` for the search strategies."""
-
-    def objective(bases: FloatArray) -> FloatArray:
-        return evaluate(robot, task, bases, criterion, **options).cost
-
-    return objective
+    rule = chebyshev_rule(n_nodes or QUADRATURE_NODES[task.profile])
+    return _Setup(robot, task, criterion, tuple(energy_joints), critic, rule)
 
 
 @dataclass(frozen=True, eq=False)
@@ -243,9 +238,40 @@ class _Setup:
     def labels(self) -> tuple[str, ...]:
         return configurations(self.robot, self.task)
 
-    @property
+    @cached_property
     def yaw_symmetric(self) -> bool:
         return turns_about_base_vertical(self.robot.chain)
+
+    @cached_property
+    def move_chains(self) -> tuple[Chain, ...]:
+        """The robot's chain with each move's payload."""
+        task = self.task
+        return tuple(
+            self.robot.with_payload(task.payload_kg if m.payload_kg is None else m.payload_kg).chain
+            for m in task.moves
+        )
+
+    @cached_property
+    def closed_cycle(self) -> bool:
+        """The cycle ends where it starts (so a limited joint ends on the turn it started on)."""
+        return bool(np.allclose(self.task.moves[-1].goal, self.task.moves[0].start, rtol=0, atol=1e-12))
+
+    def evaluate(self, bases: ArrayLike, chunk_size: int | None = None) -> Evaluation:
+        """:func:`evaluate` of bases (N, 3 | 4), chunk by chunk."""
+        base_arr = np.asarray(bases, dtype=float)
+        if base_arr.ndim != 2 or base_arr.shape[1] not in (3, 4):
+            raise ValueError(f"bases: expected shape (N, 3) or (N, 4), got {base_arr.shape}")
+        step = max(chunk_bases(self.robot, self.task) if chunk_size is None else chunk_size, 1)
+        parts = [self.chunk(base_arr[i : i + step]) for i in range(0, max(len(base_arr), 1), step)]
+        fields = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
+        return Evaluation(
+            bases=base_arr,
+            criterion=self.criterion,
+            labels=self.labels,
+            energy_joints=self.energy_joints,
+            critic_joint=self.critic_joint,
+            **fields,
+        )
 
     def chunk(self, bases: FloatArray) -> dict[str, np.ndarray]:
         """Every :class:`Evaluation` array for one chunk of bases (N, d)."""
@@ -356,7 +382,7 @@ class _Setup:
         self, q_start: FloatArray, q_goal: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """:meth:`_move_criteria` of configurations that all have their joint ends."""
-        robot, task, rule = self.robot, self.task, self.rule
+        task, rule = self.task, self.rule
         n_bases, n_moves, k, n = q_start.shape
         move_work = np.empty((n_bases, n_moves, k, n))
         joint_energy = np.zeros((n_bases, k, n))
@@ -365,10 +391,8 @@ class _Setup:
         for m, move in enumerate(task.moves):
             cuts = breakpoints(task.profile) * move.duration_s
             times = piece_times(cuts, rule)  # (P, K)
-            payload = task.payload_kg if move.payload_kg is None else move.payload_kg
-            chain = robot.with_payload(payload).chain
             pieces = move_criteria_of_paths(
-                chain, task.profile, q_start[:, m], q_goal[:, m], move.duration_s, times, rule
+                self.move_chains[m], task.profile, q_start[:, m], q_goal[:, m], move.duration_s, times, rule
             )  # (N, k, P, n) each
             crit = over_the_move(*pieces, np.diff(cuts))
             move_work[:, m] = crit.signed_work_j
@@ -402,7 +426,7 @@ class _Setup:
         # limited joints follow the cycle point to point, the short way where their range allows;
         # a closed cycle (it ends where it starts) ends on the same turn, so that it can repeat
         q = np.swapaxes(carry_turns(np.swapaxes(q, 1, 2), robot.position_limits, robot.revolute), 1, 2)
-        if np.allclose(task.moves[-1].goal, task.moves[0].start, rtol=0, atol=1e-12):
+        if self.closed_cycle:
             limited = robot.revolute & np.all(np.isfinite(robot.position_limits), axis=-1)
             q[:, -1] = np.where(limited, q[:, 0], q[:, -1])
         # a configuration fails at its most basic failure over the cycle's points: a point out of

@@ -12,6 +12,7 @@ exerts on body ``i``, expressed in body frame ``i``.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -232,6 +233,7 @@ def add_armature(tau: FloatArray, qdd: FloatArray, armature: FloatArray) -> None
             tau[t, j] += armature[j] * qdd[t, j]
 
 
+@functools.lru_cache(maxsize=64)  # by the chain's identity: a chain is frozen
 def rnea_arrays(chain: Chain) -> tuple[Any, ...]:
     """The chain as the compiled RNEA takes it: joint offsets, placements (rotations row-major),
     prismatic flags, masses, centres of mass, inertias of the loaded bodies only (up to the last
