@@ -304,26 +304,3 @@ def move_criteria(
     )
     signed, absolute, peak = (a.reshape(*batch, n_pieces, n_joints) for a in out)
     return signed, absolute, peak
-
-
-def _as_rows(values: FloatArray) -> FloatArray:
-    """Node values (..., K) as a batch of one-piece, one-joint moves (R, 1, K, 1)."""
-    arr = np.asarray(values, dtype=float)
-    return arr.reshape(-1, 1, arr.shape[-1], 1)
-
-
-def peak_abs(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
-    """Largest |f| over [-1, 1] of the interpolant through node values (..., K) -> (...)."""
-    rows = _as_rows(values)
-    return move_criteria(rows, np.zeros_like(rows), rule)[2].reshape(np.shape(values)[:-1])
-
-
-def integral(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
-    """Integral over [-1, 1] of the interpolant, (..., K) -> (...)."""
-    return np.asarray(values @ rule.weights, dtype=np.float64)
-
-
-def integral_abs(values: FloatArray, rule: ChebyshevRule) -> FloatArray:
-    """Integral over [-1, 1] of |f| for the interpolant through node values (..., K) -> (...)."""
-    rows = _as_rows(values)
-    return move_criteria(rows, np.ones_like(rows), rule)[1].reshape(np.shape(values)[:-1])
