@@ -10,7 +10,8 @@ import pytest
 
 import baseplace as bp
 from baseplace.evaluate import Evaluation, evaluate
-from baseplace.kernels.chain import replace_arrays, turns_about_base_vertical
+from baseplace.kernels.chain import replace_arrays
+from baseplace.kernels.symmetry import turns_about_base_vertical
 from baseplace.model.ik import NumericIK
 from baseplace.search import SearchSpace
 

@@ -16,12 +16,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .kernels.chain import Chain, FloatArray, turns_about_base_vertical
+from .kernels.chain import Chain, FloatArray
 from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
 from .kernels.spatial import rot_z, wrap_angle
+from .kernels.symmetry import turns_about_base_vertical, yaw_sources
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
 from .model.ik import carry_turns
 from .model.robot import RobotModel
@@ -290,7 +291,7 @@ class _Setup:
         # the dynamics of a base that differs from an earlier one of the chunk by its yaw alone
         # are that one's (exact symmetry): computed once, shared
         if self.yaw_symmetric:
-            source = _yaw_sources(bases, q_start, delta, robot.revolute)
+            source = yaw_sources(bases, q_start, delta, robot.revolute)
         else:
             source = np.arange(n_bases)
         computed = np.flatnonzero(source == np.arange(n_bases))
@@ -440,36 +441,6 @@ class _Setup:
             outside = ((q < low - 1e-9) | (q > high + 1e-9)).any(axis=1)  # (N, k, n)
         range_joint = np.where(outside.any(axis=-1), np.argmax(outside, axis=-1), -1)
         return q, reason.astype(np.int64), range_joint
-
-
-#: Joint angles [rad] closer than this count as the same when bases share their dynamics.
-SAME_ANGLE_RAD = 1e-12
-
-
-def _yaw_sources(
-    bases: FloatArray, q_start: FloatArray, delta: FloatArray, revolute: NDArray[np.bool_]
-) -> NDArray[np.intp]:
-    """For each base (N,), the first base of the chunk whose dynamics it shares (itself if none).
-
-    Two bases share their dynamics when they stand at the same (x, y, z) and, on every
-    configuration, joints 2..n start at the same angles (revolute ones up to whole turns) and
-    every joint moves by the same amount over every move: then only joint 1's angle differs, by the
-    yaw, and the arm moves the same way in the world (the robot must turn its joint 1 about the
-    vertical through the base origin). A limited joint that takes another turn at some yaw, or a
-    configuration reachable at one yaw only, makes the bases differ.
-    """
-    n = len(bases)
-    if bases.shape[1] < 4 or n < 2:
-        return np.arange(n)
-    _, first, group = np.unique(bases[:, :3], axis=0, return_index=True, return_inverse=True)
-    reference = first[group.ravel()]
-    start_gap = q_start[..., 1:] - q_start[reference][..., 1:]
-    start_gap = np.where(revolute[1:], wrap_angle(start_gap), start_gap)
-    mine = np.concatenate([q_start, delta], axis=-1).reshape(n, -1)
-    gaps = np.concatenate([start_gap, delta - delta[reference]], axis=-1).reshape(n, -1)
-    close = np.abs(np.nan_to_num(gaps, nan=0.0)) <= SAME_ANGLE_RAD
-    alike = np.isnan(mine) == np.isnan(mine[reference])  # the same configurations unsolved
-    return np.where(close.all(axis=-1) & alike.all(axis=-1), reference, np.arange(n))
 
 
 def _choose_configuration(

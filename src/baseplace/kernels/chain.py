@@ -22,15 +22,6 @@ FloatArray = NDArray[np.float64]
 GRAVITY_M_S2 = (0.0, 0.0, -9.81)
 
 
-def turns_about_base_vertical(chain: Chain, tol: float = 1e-12) -> bool:
-    """Whether joint 1 is revolute about the base's z axis through its origin: then a base yaw
-    only adds to joint 1, and the arm's world motion (its dynamics) is the same at every yaw."""
-    if chain.n_joints == 0 or chain.joint_type[0] != REVOLUTE:
-        return False
-    rotation, translation = chain.joint_rotation[0], chain.joint_translation[0]
-    return bool(abs(rotation[2, 2] - 1.0) <= tol and np.all(np.abs(translation[:2]) <= tol))
-
-
 @dataclass(frozen=True, eq=False)
 class Chain:
     """A serial chain of ``n`` one-axis joints with rigid bodies, in SI units.
