@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from .chain import Chain, FloatArray
 from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block
-from .quadrature import ChebyshevRule, element_criteria
+from .quadrature import ChebyshevRule, RuleArrays, element_criteria
 from .trajectories import along_path, normalised_path
 
 
@@ -39,11 +39,7 @@ def _fused(
     inertia: FloatArray,
     accel0: FloatArray,
     armature: FloatArray,
-    weights: FloatArray,
-    to_fine: FloatArray,
-    fine_x: FloatArray,
-    to_coefficients: FloatArray,
-    integrate: FloatArray,
+    rule: RuleArrays,
     signed: FloatArray,
     absolute: FloatArray,
     peak: FloatArray,
@@ -70,11 +66,7 @@ def _fused(
         element_criteria(
             tau.reshape(n_pieces, n_nodes, n),
             qd.reshape(n_pieces, n_nodes, n),
-            weights,
-            to_fine,
-            fine_x,
-            to_coefficients,
-            integrate,
+            rule,
             signed[b],
             absolute[b],
             peak[b],
@@ -136,11 +128,7 @@ def move_criteria_of_paths(
         np.ascontiguousarray(dds / duration_s**2, dtype=float),
         n_pieces,
         *rnea_arrays(chain),
-        rule.weights,
-        rule.to_fine,
-        rule.fine,
-        rule.to_coefficients,
-        rule.integrate,
+        rule.arrays,
         *out,
     )
     signed, absolute, peak = (a.reshape(*batch, n_pieces, n) for a in out)

@@ -26,6 +26,10 @@ PARALLEL_ROWS = 4096
 NEWTON_STEPS = 3  # polishing steps of each sign change of |f|
 
 
+#: A rule's arrays as the compiled kernels take them (see :attr:`ChebyshevRule.arrays`).
+RuleArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+
+
 @dataclass(frozen=True, eq=False)
 class ChebyshevRule:
     """Lobatto nodes on [-1, 1] and the linear maps built on them.
@@ -52,6 +56,11 @@ class ChebyshevRule:
     fine: FloatArray
     to_fine: FloatArray
     integrate: FloatArray
+
+    @property
+    def arrays(self) -> RuleArrays:
+        """What the compiled kernels take: weights, to_fine, fine, to_coefficients, integrate."""
+        return (self.weights, self.to_fine, self.fine, self.to_coefficients, self.integrate)
 
 
 @cache
@@ -205,11 +214,7 @@ def _abs_integral(
 def element_criteria(
     tau: FloatArray,
     qd: FloatArray,
-    weights: FloatArray,
-    to_fine: FloatArray,
-    fine_x: FloatArray,
-    to_coefficients: FloatArray,
-    integrate: FloatArray,
+    rule: RuleArrays,
     signed: FloatArray,
     absolute: FloatArray,
     peak: FloatArray,
@@ -218,6 +223,7 @@ def element_criteria(
     and joint (P, n) the integrals of the power ``tau qd`` and of its absolute value, and the peak
     |tau|, over [-1, 1]. A joint whose torque is zero at every node (massless) has neither peak
     nor absolute work; a rate that keeps its sign (rest to rest) is assumed."""
+    weights, to_fine, fine_x, to_coefficients, integrate = rule
     n_pieces, n_nodes, n_joints = tau.shape
     row = np.empty(n_nodes)
     power = np.empty(n_nodes)
@@ -243,29 +249,14 @@ def element_criteria(
 def _move_criteria(
     tau: FloatArray,
     qd: FloatArray,
-    weights: FloatArray,
-    to_fine: FloatArray,
-    fine_x: FloatArray,
-    to_coefficients: FloatArray,
-    integrate: FloatArray,
+    rule: RuleArrays,
     signed: FloatArray,
     absolute: FloatArray,
     peak: FloatArray,
 ) -> None:
     """:func:`element_criteria` of every batch element of (B, P, K, n) node values."""
     for b in numba.prange(tau.shape[0]):
-        element_criteria(
-            tau[b],
-            qd[b],
-            weights,
-            to_fine,
-            fine_x,
-            to_coefficients,
-            integrate,
-            signed[b],
-            absolute[b],
-            peak[b],
-        )
+        element_criteria(tau[b], qd[b], rule, signed[b], absolute[b], peak[b])
 
 
 _move_criteria_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(
@@ -299,8 +290,6 @@ def move_criteria(
     out = tuple(np.empty((flat_tau.shape[0], n_pieces, n_joints)) for _ in range(3))
     rows = flat_tau.shape[0] * n_pieces * n_joints
     kernel = _move_criteria_parallel if rows >= PARALLEL_ROWS else _move_criteria_serial
-    kernel(
-        flat_tau, flat_qd, rule.weights, rule.to_fine, rule.fine, rule.to_coefficients, rule.integrate, *out
-    )
+    kernel(flat_tau, flat_qd, rule.arrays, *out)
     signed, absolute, peak = (a.reshape(*batch, n_pieces, n_joints) for a in out)
     return signed, absolute, peak
