@@ -102,8 +102,8 @@ def main() -> None:
     problem.evaluate(base)
     one = median_time(lambda: problem.evaluate(base), 50)
     row("example3.yaml one-base evaluate", one, samples(problem, 1), pin_s)
-    pacs = median_time(lambda: study.run_method(problem, "pacs", seed=0), args.repeats)
-    evaluations = study.run_method(problem, "pacs", seed=0).result.evaluations
+    pacs = median_time(lambda: study.run_method(problem, "pacs", seed=0, budget=500), args.repeats)
+    evaluations = study.run_method(problem, "pacs", seed=0, budget=500).result.evaluations
     row(f"example3.yaml PACS, {evaluations} evaluations", pacs, samples(problem, evaluations), pin_s)
 
     baseplace = str(Path(sys.executable).with_name("baseplace"))

@@ -72,6 +72,36 @@ def test_a_sweep_with_finished_steps_skips_them(tmp_path: Path) -> None:
     assert_same_maps(resumed, study.cost_maps(PROBLEM))
 
 
+def test_a_stopped_exhaustive_search_resumes_with_the_result_in_memory(tmp_path: Path) -> None:
+    calls: list[str] = []
+
+    def stop_in_the_second_step(done: int, total: int, note: str) -> None:
+        calls.append(note)
+        if len(calls) == 6:
+            raise KeyboardInterrupt
+
+    criterion = bp.Criterion("pacs-t", gamma=2.0)
+    with pytest.raises(KeyboardInterrupt):
+        study.run_method(PROBLEM, "grid", criterion, progress=stop_in_the_second_step, store=tmp_path / "s")
+    resumed = study.run_method(PROBLEM, "grid", criterion, store=tmp_path / "s").result
+    whole = study.run_method(PROBLEM, "grid", criterion).result
+    np.testing.assert_array_equal(resumed.best_indices, whole.best_indices)
+    assert resumed.best_cost == whole.best_cost and np.isfinite(whole.best_cost)
+    assert resumed.evaluations == whole.evaluations == PROBLEM.space.size
+    assert resumed.cost_map is not None and whole.cost_map is not None
+    np.testing.assert_array_equal(resumed.cost_map, whole.cost_map)
+
+
+@pytest.mark.parametrize("command", [["solve", "--method", "grid"], ["compare"]])
+def test_solve_and_compare_stream_their_sweep_and_clean_up(tmp_path: Path, command: list[str]) -> None:
+    task = tmp_path / "task.yaml"
+    task.write_text(MINIMAL_TASK)
+    assert main([command[0], str(task), *command[1:], "--quiet", "--out", str(tmp_path / "out")]) == 0
+    left = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert not [name for name in left if name.endswith((".sweep", ".tmp"))], left
+    assert f"{command[0]}.json" in left
+
+
 def test_another_problems_folder_is_refused(tmp_path: Path) -> None:
     study.cost_maps(PROBLEM, store=tmp_path / "sweep")
     before = {p.name: p.read_bytes() for p in (tmp_path / "sweep").iterdir()}

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .chain import PRISMATIC, Chain, FloatArray
+from .compiled import serial_and_parallel
 
 _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
@@ -180,8 +181,7 @@ def _rnea_batch(
     return tau
 
 
-_rnea_serial = numba.njit(cache=True, nogil=True)(_rnea_batch)
-_rnea_parallel = numba.njit(cache=True, nogil=True, parallel=True)(_rnea_batch)
+_rnea_serial, _rnea_parallel = serial_and_parallel(_rnea_batch, cache=True, nogil=True)
 #: Samples below which the RNEA runs on one thread: waking the others costs more than it saves
 #: (a PACS step of 5 bases, a single base).
 PARALLEL_SAMPLES = 4096

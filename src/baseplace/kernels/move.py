@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .chain import Chain, FloatArray
+from .compiled import serial_and_parallel
 from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block
 from .quadrature import ChebyshevRule, RuleArrays, element_criteria
 from .trajectories import along_path, normalised_path
@@ -73,10 +74,9 @@ def _fused(
         )
 
 
-_fused_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(_fused)
-_fused_parallel = numba.njit(
-    cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", parallel=True
-)(_fused)
+_fused_serial, _fused_parallel = serial_and_parallel(
+    _fused, cache=True, nogil=True, fastmath={"contract"}, error_model="numpy"
+)
 
 
 def move_criteria_of_paths(

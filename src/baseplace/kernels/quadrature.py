@@ -19,6 +19,7 @@ import numba
 import numpy as np
 
 from .chain import FloatArray
+from .compiled import serial_and_parallel
 
 FINE_POINTS = 129  # uniform points per piece where peaks and sign changes are looked for (peak error < 1e-5)
 #: Rows below which the compiled kernels run on one thread: waking threads costs more than it saves.
@@ -259,12 +260,9 @@ def _move_criteria(
         element_criteria(tau[b], qd[b], rule, signed[b], absolute[b], peak[b])
 
 
-_move_criteria_serial = numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")(
-    _move_criteria
+_move_criteria_serial, _move_criteria_parallel = serial_and_parallel(
+    _move_criteria, cache=True, nogil=True, fastmath={"contract"}, error_model="numpy"
 )
-_move_criteria_parallel = numba.njit(
-    cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", parallel=True
-)(_move_criteria)
 
 
 def move_criteria(

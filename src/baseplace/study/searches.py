@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..evaluate import Evaluation, make_objective
 from ..model.task import Criterion
-from ..search import METHODS, ParameterError, SearchResult, method
+from ..search import METHODS, ParameterError, SearchResult, SearchSpace, method
+from ..search.result import build_result
 from .checks import DEFAULT_MAX_GRID, check_grid_size
+from .cost_maps import cost_maps
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote, sweep_chunk
 
@@ -54,6 +58,7 @@ def run_method(
     max_grid: int = DEFAULT_MAX_GRID,
     progress: Progress = quiet,
     remote: Remote | None = None,
+    store: str | Path | None = None,
 ) -> Run:
     """Run one search method on a problem's space from its human base.
 
@@ -80,6 +85,9 @@ def run_method(
     remote : Remote, optional
         A Dask cluster for the exhaustive search's bases (same result); the other methods
         ignore it.
+    store : path, optional
+        For the exhaustive search: a folder its sweep streams into, which a stopped run resumes
+        from (see :func:`~.cost_maps.cost_maps`); the same result. The other methods ignore it.
 
     Raises
     ------
@@ -106,14 +114,17 @@ def run_method(
         note = f"best {best:.6g}" if np.isfinite(best) else "no feasible base yet"
         progress(intermediate.iterations, total, f"{intermediate.evaluations} evaluations, {note}")
 
-    if info.exhaustive and remote is not None:
-        objective = remote.grid_objective(problem, criterion)
+    if info.exhaustive and store is not None:
+        result = _stored_sweep(problem, criterion, store, seed, progress, remote)
     else:
-        objective = make_objective(problem.robot, problem.task, criterion)
-    try:
-        result = info.run(objective, space, budget=budget, seed=seed, callback=callback, **kwargs)
-    except ParameterError as exc:
-        raise InputError(problem.source, "method", str(exc)) from None
+        if info.exhaustive and remote is not None:
+            objective = remote.grid_objective(problem, criterion)
+        else:
+            objective = make_objective(problem.robot, problem.task, criterion)
+        try:
+            result = info.run(objective, space, budget=budget, seed=seed, callback=callback, **kwargs)
+        except ParameterError as exc:
+            raise InputError(problem.source, "method", str(exc)) from None
     path.append(np.array(result.best_base, dtype=float))
     best_ev = problem.evaluate(result.best_base, criterion) if result.feasible else None
     return Run(
@@ -123,6 +134,39 @@ def run_method(
         result=result,
         evaluation=best_ev,
         best_path=np.array(path[-max(result.iterations, 1) :]),
+    )
+
+
+def _stored_sweep(
+    problem: PlacementProblem,
+    criterion: Criterion,
+    store: str | Path,
+    seed: int | None,
+    progress: Progress,
+    remote: Remote | None,
+) -> SearchResult:
+    """The exhaustive search's result from cost maps streamed into ``store`` (resumable): the
+    same optimum and cost map as the search in memory (ties to the first base in C order)."""
+    started = time.perf_counter()
+    space: SearchSpace = problem.space
+    maps = cost_maps(problem, criterion, progress, remote=remote, store=store)
+    cost = np.array(maps.cost(criterion)[0], dtype=float)
+    flat = int(np.argmin(cost))
+    found = bool(np.isfinite(cost.flat[flat]))
+    steps = -(-space.size // sweep_chunk(problem.robot, problem.task))
+    return build_result(
+        space,
+        float(cost.flat[flat]) if found else float("inf"),
+        flat if found else -1,
+        method="grid",
+        seed=seed,
+        started_s=started,
+        history=[float(cost.flat[flat]) if found else float("inf")],
+        trace=np.zeros((0, space.dims)),
+        evaluations=space.size,
+        objective_calls=steps,
+        message=f"all {space.size} grid points evaluated",
+        cost_map=cost,
     )
 
 

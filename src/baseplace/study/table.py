@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -115,6 +116,7 @@ def compare(
     max_grid: int = DEFAULT_MAX_GRID,
     progress: Callable[[str], Progress] | None = None,
     remote: Remote | None = None,
+    store: str | Path | None = None,
 ) -> Comparison:
     """The paper's Table 2: the human base, PACS, PACS-T at each gamma and the exhaustive optimum
     of each of their criteria.
@@ -133,6 +135,9 @@ def compare(
         ``progress(step_name)`` returns the progress callable of that step.
     remote : Remote, optional
         Runs the exhaustive pass on that Dask cluster (the searches run here).
+    store : path, optional
+        A folder the exhaustive pass streams into, which a stopped run resumes from (see
+        :func:`~.cost_maps.cost_maps`); the maps are then memory maps of its files.
 
     Returns
     -------
@@ -179,7 +184,7 @@ def compare(
     maps: CostMaps | None = None
     maps_note = ""
     if problem.space.size <= max_grid:
-        maps = cost_maps(problem, problem.criterion, step("exhaustive"), remote=remote)
+        maps = cost_maps(problem, problem.criterion, step("exhaustive"), remote=remote, store=store)
         for _, criterion in plans:
             base, _cost = maps.best(criterion)
             ev = problem.evaluate(base, criterion) if np.all(np.isfinite(base)) else None

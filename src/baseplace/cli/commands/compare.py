@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shutil
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -41,9 +42,16 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
         current.append(make_progress(args, label))
         return current[-1]
 
+    # the exhaustive pass streams into OUT/compare.sweep: run again after a stop, it resumes
+    store = None if out is None else out / "compare.sweep"
     with study.connect(getattr(args, "dask", None)) as remote:
         comparison = study.compare(
-            problem, **search_settings(args, tf), max_grid=args.max_grid, progress=progress, remote=remote
+            problem,
+            **search_settings(args, tf),
+            max_grid=args.max_grid,
+            progress=progress,
+            remote=remote,
+            store=store,
         )
         if current:
             current[-1].done()
@@ -67,6 +75,8 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
         write_json(out, "compare.json", document, written)
         written.append(str(atomic_write_text(out / "compare.txt", text + "\n")))
         written += compare_figures(tf, comparison, out)
+        del comparison  # its maps are memory maps of the sweep's files, no longer needed
+        shutil.rmtree(out / "compare.sweep", ignore_errors=True)
     emit(args, {**document, "files": written}, text + files_text(written))
     return 0
 

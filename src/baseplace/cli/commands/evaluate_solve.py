@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shutil
 from typing import Any
 
 import numpy as np
@@ -53,6 +54,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
         raise study.InputError("--dask", "", why)
     study.check_reachable(problem, criterion)
     human = problem.evaluate(problem.human_base(), criterion)
+    out = out_dir(args)
+    # an exhaustive search streams into OUT/solve.sweep: run again after a stop, it resumes
+    store = out / "solve.sweep" if out is not None and METHODS[method].exhaustive else None
     with study.connect(args.dask) as remote:
         progress = make_progress(args, study.method_label(method, criterion))
         result = study.run_method(
@@ -63,6 +67,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
             max_grid=args.max_grid,
             progress=progress,
             remote=remote,
+            store=store,
         )
         progress.done()
     if result.evaluation is None:
@@ -83,10 +88,11 @@ def cmd_solve(args: argparse.Namespace) -> int:
         "best": best_rec,
     }
     written: list[str] = []
-    out = out_dir(args)
     if out is not None:
         write_json(out, "solve.json", document, written)
         written += solve_figures(tf, result, human, out)
+    if store is not None:
+        shutil.rmtree(store, ignore_errors=True)
     res = result.result
     text = "\n".join(
         [
