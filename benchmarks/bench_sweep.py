@@ -24,8 +24,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from helpers import pinocchio_model  # noqa: E402
 
 from baseplace import study  # noqa: E402
 from baseplace.evaluate import configurations  # noqa: E402
@@ -43,9 +41,21 @@ def median_time(fn: Callable[[], object], repeats: int) -> float:
     return statistics.median(times)
 
 
-def pin_seconds_per_sample(robot: RobotModel, n: int = 20_000) -> float:
-    """Seconds per ``pin.rnea`` call in a Python loop, on random states of ``robot``."""
+def pin_seconds_per_sample(path: str) -> float:
+    """Seconds per ``pin.rnea`` call in a Python loop on the robot of ``examples/path``, measured
+    in a process of its own: importing Pinocchio here slows baseplace's threads (by up to 1.3x
+    on this machine), which would spoil the figures measured beside it."""
+    done = subprocess.run(
+        [sys.executable, __file__, "--pin-yardstick", path], capture_output=True, text=True, check=True
+    )
+    return float(done.stdout)
+
+
+def _pin_yardstick(robot: RobotModel, n: int = 20_000) -> float:
     import pinocchio as pin
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    from helpers import pinocchio_model
 
     model = pinocchio_model(robot.chain)
     data = model.createData()
@@ -80,24 +90,47 @@ def sweep(path: str, repeats: int, max_grid: int = 2_000_000) -> None:
     wall = median_time(lambda: study.run_method(problem, "grid", max_grid=max_grid), repeats)
     grew = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
     n = problem.space.size
-    pin_s = pin_seconds_per_sample(problem.robot)
+    pin_s = pin_seconds_per_sample(path)
     extra = f"{wall / n * 1e6:.1f} us/base, peak RSS +{grew:.0f} MB"
     row(f"{path} grid, {n:,} bases", wall, samples(problem, n), pin_s, extra)
+
+
+def thread_scaling(path: str, repeats: int) -> None:
+    """The same sweep on one thread and on every thread, alternately in this process."""
+    import numba
+
+    problem = load_task_file(ROOT / "examples" / path).problem
+    every = numba.get_num_threads()
+    times: dict[int, list[float]] = {1: [], every: []}
+    for _ in range(repeats):
+        for threads in times:
+            numba.set_num_threads(threads)
+            times[threads].append(median_time(lambda: study.run_method(problem, "grid"), 1))
+    numba.set_num_threads(every)
+    one, all_ = statistics.median(times[1]), statistics.median(times[every])
+    name = f"{path} grid, 1 vs {every} threads"
+    print(f"{name:38} {one:9.3f} s vs {all_:.3f} s: {one / all_:.2f}x")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--skip-million", action="store_true", help="leave out Example 1's 1,030,301 bases")
+    parser.add_argument("--pin-yardstick", metavar="EXAMPLE", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.pin_yardstick:
+        print(_pin_yardstick(load_task_file(ROOT / "examples" / args.pin_yardstick).problem.robot))
+        return
     print(f"baseplace sweeps, medians of {args.repeats} (peak RSS of the process at the end)")
     sweep("example3.yaml", args.repeats)
     sweep("ur5e_palletizing.yaml", args.repeats)
     if not args.skip_million:
         sweep("example1.yaml", 1)
+    thread_scaling("example3.yaml", args.repeats)
+    thread_scaling("ur5e_palletizing.yaml", args.repeats)
 
     problem = load_task_file(ROOT / "examples" / "example3.yaml").problem
-    pin_s = pin_seconds_per_sample(problem.robot)
+    pin_s = pin_seconds_per_sample("example3.yaml")
     base = problem.human_base()
     problem.evaluate(base)
     one = median_time(lambda: problem.evaluate(base), 50)

@@ -1,4 +1,5 @@
-"""Each batch kernel compiled serial and parallel keeps two entries in numba's on-disk cache.
+"""Each batch kernel compiled serial and parallel keeps two entries in numba's on-disk cache, and
+chunks of bases spread over threads give the bits of one thread.
 
 Numba files a cached function under its Python name, not its ``parallel`` flag: when both copies
 shared one name, whichever compiled first was loaded for both, and the "parallel" RNEA, criteria
@@ -10,11 +11,15 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from dataclasses import fields
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from baseplace.kernels import dynamics, move, quadrature
+import baseplace as bp
+from baseplace import evaluate
+from baseplace.kernels import compiled, dynamics, move, quadrature
 
 PAIRS = [
     (dynamics._rnea_serial, dynamics._rnea_parallel),
@@ -57,3 +62,39 @@ def test_a_cached_serial_kernel_does_not_stand_in_for_the_parallel_one(tmp_path:
     assert run(10) == "no threads"  # compiles and caches the serial kernel only
     assert run(dynamics.PARALLEL_SAMPLES) == "threads"  # must compile its own, not load the serial one
     assert run(dynamics.PARALLEL_SAMPLES) == "threads"  # and load its own from the cache
+
+
+def test_map_on_threads_keeps_the_order_of_its_items(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(compiled, "thread_count", lambda: 3)
+    assert compiled.map_on_threads(lambda x: x * x, list(range(50))) == [x * x for x in range(50)]
+
+
+def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.MonkeyPatch) -> None:
+    robot = bp.load_robot("ur5e")
+    task = bp.Task(
+        (
+            bp.Move([0.5, 0.2, 0.3], [0.3, -0.4, 0.5], duration_s=1.5),
+            bp.Move([0.3, -0.4, 0.5], [0.5, 0.2, 0.3]),
+        ),
+        payload_kg=2.0,
+    )
+    rng = np.random.default_rng(3)
+    bases = np.column_stack([rng.uniform(-0.4, 0.4, (900, 2)), np.zeros(900), rng.uniform(-3, 3, 900)])
+    monkeypatch.setattr(evaluate, "thread_count", lambda: 1)
+    alone = evaluate.evaluate(robot, task, bases, chunk_size=128)
+    monkeypatch.setattr(evaluate, "thread_count", lambda: 2)
+    monkeypatch.setattr(compiled, "thread_count", lambda: 2)
+    spread: list[int] = []
+
+    def counted(fn: object, items: list[object]) -> object:
+        spread.append(len(items))
+        return compiled.map_on_threads(fn, items)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(evaluate, "map_on_threads", counted)
+    threaded = evaluate.evaluate(robot, task, bases, chunk_size=128)
+    assert spread == [8]  # 900 bases in chunks of 128
+    assert alone.feasible.any() and not alone.feasible.all()
+    for f in fields(alone):
+        a, b = getattr(alone, f.name), getattr(threaded, f.name)
+        if isinstance(a, np.ndarray):
+            np.testing.assert_array_equal(a, b, err_msg=f.name)

@@ -87,6 +87,7 @@ def move_criteria_of_paths(
     duration_s: float,
     piece_nodes: FloatArray,
     rule: ChebyshevRule,
+    parallel: bool | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Signed work, absolute work and peak torque on each piece of a move, for many joint ends.
 
@@ -101,6 +102,10 @@ def move_criteria_of_paths(
     piece_nodes : ndarray, shape (P, K)
         Sample times [s] of each smooth piece (Chebyshev–Lobatto nodes of ``rule``).
     rule : ChebyshevRule
+    parallel : bool, optional
+        Spread the batch over numba's threads; by default for a batch of at least
+        :data:`~baseplace.kernels.dynamics.PARALLEL_SAMPLES` samples. A caller that runs batches on
+        threads of its own passes False.
 
     Returns
     -------
@@ -118,7 +123,8 @@ def move_criteria_of_paths(
         np.broadcast_to(np.asarray(q_goal, dtype=float), start.shape).reshape(-1, n)
     )
     out = tuple(np.empty((flat_start.shape[0], n_pieces, n)) for _ in range(3))
-    parallel = flat_start.shape[0] * s.size >= PARALLEL_SAMPLES
+    if parallel is None:
+        parallel = flat_start.shape[0] * s.size >= PARALLEL_SAMPLES
     kernel = cast(Callable[..., None], _fused_parallel if parallel else _fused_serial)
     kernel(
         flat_start,
