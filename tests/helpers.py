@@ -2,10 +2,25 @@
 
 from __future__ import annotations
 
+from importlib.metadata import distribution
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 
 from baseplace.kernels.chain import PRISMATIC, Chain
+
+
+def example_robot_data(relative: str) -> Path:
+    """A file of the ``example-robot-data`` package (robots nobody here wrote), e.g.
+    ``"ur_description/urdf/ur5_robot.urdf"``; the package is a test dependency."""
+    robots = Path(
+        str(distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data"))
+    )
+    path = robots / "robots" / relative
+    if not path.is_file():
+        raise FileNotFoundError(path)
+    return path
 
 
 def pinocchio_model(chain: Chain) -> pin.Model:

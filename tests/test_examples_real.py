@@ -68,7 +68,7 @@ def test_ur5e_rated_speed_makes_a_base_on_the_pick_place_line_infeasible(
 ) -> None:
     # 6 cm from the human base, towards the line from the pick to the pallet: the transfer move
     # turns the shoulder by nearly 180 deg in 1.4 s, more than the UR5e's 180 deg/s. The same at
-    # every base yaw: the UR's joints move the short way, so the yaw changes nothing physical.
+    # every base yaw: joint 1 (+-360 deg) moves the short way, so the yaw changes nothing physical.
     path = str(EXAMPLES / "ur5e_palletizing.yaml")
     for yaw in ("0", "90"):
         doc = run_json(capsys, "evaluate", path, "--base", "0.06", "0", "0.5", yaw)

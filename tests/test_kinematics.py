@@ -12,7 +12,6 @@ from test_dynamics import asymmetric_arm
 from baseplace import RobotModel, load_robot
 from baseplace.kernels.kinematics import forward_kinematics, geometric_jacobian
 from baseplace.kernels.reasons import Reason
-from baseplace.model.ik import NumericIK
 
 
 @pytest.mark.parametrize("convention", ["modified", "standard"])
@@ -116,22 +115,40 @@ def test_position_limits_make_branches_infeasible() -> None:
     assert (result.reason == Reason.POSITION_LIMIT).any() and result.feasible.any()
 
 
-def test_numeric_ik_finds_distinct_solutions_of_any_chain() -> None:
+def test_numeric_ik_finds_the_branch_of_the_pose_it_came_from() -> None:
     chain = asymmetric_arm("standard")
-    robot = RobotModel(name="numeric", chain=chain, ik=NumericIK(max_solutions=8, n_starts=24))
+    robot = RobotModel(name="numeric", chain=chain)
+    # axes 1 and 2 (and 2 and 3) are neither perpendicular nor parallel: only the wrist has a sign
+    assert robot.ik.labels == ("noflip", "flip")
     rng = np.random.default_rng(5)
-    q_true = rng.uniform(-2, 2, size=(3, 6))
+    q_true = rng.uniform(-2, 2, size=(20, 6))
     targets = robot.forward_kinematics(q_true).tool
     result = robot.inverse_kinematics(targets)
-    assert result.feasible.any(axis=-1).all()
     reached = robot.forward_kinematics(np.where(result.feasible[..., None], result.q, 0.0)).tool
     err = np.abs(reached - targets[:, None]).max(axis=(-1, -2))
-    assert (err[result.feasible] < 1e-7).all()
-    # solutions in different slots are different
-    for t in range(3):
-        qs = result.q[t][result.feasible[t]]
-        d = np.abs(((qs[:, None] - qs[None]) + np.pi) % (2 * np.pi) - np.pi).max(-1)
-        assert (d[~np.eye(len(qs), dtype=bool)] > 1e-4).all()
+    assert (err[result.feasible] < 1e-9).all()
+    # the pose's own joint vector is on one branch: that configuration finds it (or its twin)
+    branch = robot.ik.branches.code(chain, q_true)
+    assert result.feasible[np.arange(20), branch].mean() >= 0.95
+    # every solution is on the branch its label names
+    codes = robot.ik.branches.code(chain, np.nan_to_num(result.q))
+    assert (codes[result.feasible] == np.nonzero(result.feasible)[1]).all()
+
+
+def test_numeric_ik_of_a_ur_finds_the_closed_forms_solutions() -> None:
+    ur = load_robot("ur5e")
+    numeric = RobotModel(name="numeric-ur", chain=ur.chain, position_limits=ur.position_limits)
+    assert len(set(numeric.ik.labels)) == 8  # shoulder, elbow and wrist signs
+    rng = np.random.default_rng(11)
+    targets = ur.forward_kinematics(rng.uniform(-2.5, 2.5, size=(30, 6))).tool
+    closed, found = ur.inverse_kinematics(targets), numeric.inverse_kinematics(targets)
+    for t in range(30):
+        expected = closed.q[t][closed.feasible[t]]
+        got = found.q[t][found.feasible[t]]
+        assert len(got) >= len(expected) - 1  # a branch may be missed, rarely
+        for q in got:  # each numeric solution is one of the closed form's eight (modulo turns)
+            gap = np.abs((expected - q + np.pi) % (2 * np.pi) - np.pi).max(axis=-1)
+            assert gap.min() < 1e-6
 
 
 def test_jacobian_matches_finite_differences() -> None:

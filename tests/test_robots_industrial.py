@@ -77,10 +77,24 @@ def test_industrial_arms_are_registered_with_sources(name):
 
 
 def test_universal_robot_ratings():
+    # UR's ROS 2 description, config/<arm>/joint_limits.yaml (tests/test_ur_description.py checks
+    # every limit against a URDF built from those files): +-360 deg, the elbow +-180 deg
     assert_allclose(MODELS["ur5e"].torque_limits, [150, 150, 150, 28, 28, 28])
     assert_allclose(MODELS["ur10e"].torque_limits, [330, 330, 150, 56, 56, 56])
-    assert_allclose(MODELS["ur5e"].position_limits, np.tile([-2 * np.pi, 2 * np.pi], (6, 1)))
+    ranges = np.deg2rad([360, 360, 180, 360, 360, 360])
+    for name in ("ur5e", "ur10e"):
+        assert_allclose(MODELS[name].position_limits, np.stack([-ranges, ranges], axis=-1))
+    assert_allclose(np.rad2deg(MODELS["ur5e"].velocity_limits), [180] * 6)
     assert_allclose(np.rad2deg(MODELS["ur10e"].velocity_limits), [120, 120, 180, 180, 180, 180])
+
+
+def test_ur_inertias_are_the_descriptions_not_cylinders():
+    # physical_parameters.yaml 'tensor' (in the DH frames, see the industrial module docstring):
+    # the long links' moments across their length, the UR10e upper arm's 0.771 kg m^2 where a
+    # solid cylinder of its mass and length (r = 75 mm, 613 mm) gives 0.427
+    assert_allclose(np.diag(MODELS["ur10e"].chain.inertia[1]), [0.02814, 0.77068, 0.76943])
+    assert_allclose(np.diag(MODELS["ur5e"].chain.inertia[1]), [0.01505885, 0.33388086, 0.33247207])
+    assert_allclose(MODELS["ur10e"].chain.inertia[1][0, 2], -0.01561)
 
 
 def test_ur_masses_sum_to_the_datasheet_weight():

@@ -12,7 +12,6 @@ import baseplace as bp
 from baseplace.evaluate import Evaluation, evaluate
 from baseplace.kernels.chain import replace_arrays
 from baseplace.kernels.symmetry import turns_about_base_vertical
-from baseplace.model.ik import NumericIK
 from baseplace.search import SearchSpace
 
 
@@ -73,7 +72,7 @@ def test_a_joint_1_off_the_vertical_gets_no_shortcut() -> None:
     tilted = replace_arrays(ur.chain, joint_rotation=tilted_rotation)
     assert not turns_about_base_vertical(shifted) and not turns_about_base_vertical(tilted)
     # the closed form no longer fits the shifted chain: numeric IK, and every yaw on its own
-    off = bp.RobotModel(name="shifted-ur", chain=shifted, ik=NumericIK(max_solutions=2, n_starts=8))
+    off = bp.RobotModel(name="shifted-ur", chain=shifted)
     space = SearchSpace.from_ranges({"x": 0.0, "y": 0.0, "z": 0.0, "yaw": "0:90:270"})
     bases = space.bases(space.unravel(np.arange(space.size)))
     fast = evaluate(off, PALLETIZING, bases, bp.Criterion("energy"))

@@ -9,6 +9,7 @@ from numpy.testing import assert_allclose
 
 from baseplace.io.urdf import (
     RobotFileError,
+    RobotFileWarning,
     axis_to_z,
     load_urdf,
     matrix_to_rpy,
@@ -175,7 +176,7 @@ def test_tip_on_an_inner_link_ends_the_chain_there():
     assert model.joint_names == ("j1", "j2", "j3")
 
 
-def test_continuous_joint_and_missing_limits_are_unlimited():
+def test_continuous_joint_and_a_missing_limit_element_are_unlimited():
     text = """<robot name="c">
       <link name="a"/><link name="b"><inertial><mass value="1"/>
         <inertia ixx="0.1" iyy="0.1" izz="0.1"/></inertial></link><link name="c"/>
@@ -184,12 +185,52 @@ def test_continuous_joint_and_missing_limits_are_unlimited():
       <joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
         <origin xyz="0 0 1"/></joint>
     </robot>"""
-    model = parse_urdf(text)
+    with pytest.warns(RobotFileWarning, match="'j2': a revolute joint without <limit>"):
+        model = parse_urdf(text)
     assert np.all(np.isinf(model.position_limits))
     assert_allclose(model.velocity_limits, [2.0, np.inf])
     assert_allclose(model.torque_limits, [10.0, np.inf])
     # default axis is x: joint 1 turns the chain about the base's x
     assert_allclose(model.chain.mass, [1.0, 0.0])
+
+
+def test_a_bound_not_given_is_zero_as_the_urdf_specification_says():
+    text = """<robot name="c">
+      <link name="a"/><link name="b"><inertial><mass value="1"/>
+        <inertia ixx="0.1" iyy="0.1" izz="0.1"/></inertial></link><link name="c"/><link name="d"/>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" effort="10" velocity="2"/></joint>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
+        <limit effort="10" velocity="2"/></joint>
+      <joint name="j3" type="prismatic"><parent link="c"/><child link="d"/>
+        <limit upper="0.4" effort="10" velocity="2"/></joint>
+    </robot>"""
+    with pytest.warns(RobotFileWarning, match="'j2' <limit>: no range"):
+        model = parse_urdf(text)
+    assert_allclose(model.position_limits, [[-1.0, 0.0], [0.0, 0.0], [0.0, 0.4]])
+
+
+def test_a_mimic_joint_on_the_chain_is_refused_and_off_it_is_held():
+    joints = """<joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" upper="1" effort="10" velocity="2"/></joint>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
+        <mimic joint="j1" multiplier="-1"/><limit lower="-1" upper="1" effort="10" velocity="2"/></joint>"""
+    links = '<link name="a"/><link name="b"><inertial><mass value="1"/></inertial></link><link name="c"/>'
+    with pytest.raises(RobotFileError, match="joint 'j2': mimics joint 'j1'"):
+        parse_urdf(f'<robot name="m">{links}{joints}</robot>')
+    side = f'<robot name="m">{links}<link name="t"/>{joints}' + (
+        '<joint name="t" type="revolute"><parent link="b"/><child link="t"/>'
+        '<limit lower="-1" upper="1" effort="10" velocity="2"/></joint></robot>'
+    )
+    assert parse_urdf(side, tip="t").joint_names == ("j1", "t")
+
+
+def test_a_chain_without_mass_is_read_with_a_warning():
+    text = """<robot name="light"><link name="a"/><link name="b"/>
+      <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" upper="1" effort="10" velocity="2"/></joint></robot>"""
+    with pytest.warns(RobotFileWarning, match="no link on the chain has mass"):
+        parse_urdf(text)
 
 
 def test_fixed_joint_merges_with_the_parallel_axis_theorem():

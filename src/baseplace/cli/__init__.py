@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
@@ -233,6 +234,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     from . import commands  # the numerical stack loads only for a real command
 
+    warnings.showwarning = _warn
     try:
         return commands.run(args)
     except (TaskFileError, InputError, UsageError) as exc:
@@ -252,6 +254,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.debug:
             raise
         return _fail("interrupted", status=130)
+
+
+def _warn(message: Warning | str, category: type[Warning], *args: object, **kwargs: object) -> None:
+    """A warning as one line on stderr, with no source line (the file is in the message)."""
+    text = " ".join(str(message).split())
+    print(f"baseplace: warning: {text}", file=sys.stderr)
 
 
 def _fail(message: str, status: int = 2) -> int:

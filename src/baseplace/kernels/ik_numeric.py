@@ -7,7 +7,6 @@ from numpy.typing import ArrayLike
 
 from .chain import Chain, FloatArray
 from .kinematics import geometric_jacobian
-from .spatial import wrap_angle
 
 
 def pose_error(tool: FloatArray, target: FloatArray) -> FloatArray:
@@ -83,47 +82,3 @@ def damped_least_squares(
         scale = np.minimum(1.0, 0.5 / np.maximum(np.abs(step).max(axis=-1, keepdims=True), 1e-300))
         q = np.where(active[..., None], q + step * scale, q)
     return q, error_norm <= max(tolerance * 1e3, 1e-8)
-
-
-def distinct_solutions(
-    q: FloatArray,
-    converged: np.ndarray,
-    max_solutions: int,
-    revolute: np.ndarray,
-    tol: float = 1e-4,
-) -> tuple[FloatArray, np.ndarray]:
-    """Keep the distinct converged solutions among several starts.
-
-    Parameters
-    ----------
-    q : ndarray, shape (..., starts, n)
-    converged : ndarray of bool, shape (..., starts)
-    max_solutions : int
-    revolute : ndarray of bool, shape (n,)
-        Revolute joints compare modulo 2 pi.
-
-    Returns
-    -------
-    solutions : ndarray, shape (..., max_solutions, n)
-        NaN in unused slots.
-    found : ndarray of bool, shape (..., max_solutions)
-    """
-    batch = q.shape[:-2]
-    flat_q = q.reshape(-1, *q.shape[-2:])
-    flat_ok = converged.reshape(-1, q.shape[-2])
-    out = np.full((flat_q.shape[0], max_solutions, q.shape[-1]), np.nan)
-    found = np.zeros((flat_q.shape[0], max_solutions), dtype=bool)
-    wrapped = np.where(revolute, wrap_angle(flat_q), flat_q)
-    # the number of starts is small (tens), so this loop runs over starts, not over targets
-    for s in range(q.shape[-2]):
-        candidate = wrapped[:, s]
-        diff = out - candidate[:, None, :]
-        diff = np.where(revolute, wrap_angle(diff), diff)
-        duplicate = np.any(found & (np.abs(diff).max(axis=-1) < tol), axis=-1)
-        slot = np.argmin(found, axis=-1)
-        free = ~found[np.arange(len(slot)), slot]
-        take = flat_ok[:, s] & ~duplicate & free
-        rows = np.nonzero(take)[0]
-        out[rows, slot[rows]] = candidate[rows]
-        found[rows, slot[rows]] = True
-    return out.reshape(*batch, max_solutions, q.shape[-1]), found.reshape(*batch, max_solutions)

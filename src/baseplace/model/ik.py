@@ -13,8 +13,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..kernels.chain import REVOLUTE, Chain, FloatArray
-from ..kernels.ik_numeric import damped_least_squares, distinct_solutions
+from ..kernels.chain import Chain, FloatArray
 from ..kernels.ik_wrist import WRIST_BRANCHES, wrist_point_ik
 from ..kernels.reasons import Reason
 
@@ -89,51 +88,6 @@ class WristPointIK:
         q[..., :3] = arm
         reason = np.where(reachable, Reason.FEASIBLE, Reason.UNREACHABLE).astype(np.int64)
         return q, reason
-
-
-@dataclass(frozen=True)
-class NumericIK:
-    """Damped least squares from a fixed set of seeded starts, for any chain.
-
-    Without ``near``, every start is refined and the distinct converged solutions fill up to
-    ``max_solutions`` configurations (labelled ``solution-0`` ...). With ``near``, each
-    configuration is refined from the given joint values, which keeps a branch along a move.
-    """
-
-    max_solutions: int = 8
-    n_starts: int = 32
-    seed: int = 0
-
-    @property
-    def labels(self) -> tuple[str, ...]:
-        return tuple(f"solution-{i}" for i in range(self.max_solutions))
-
-    @property
-    def is_numeric(self) -> bool:
-        return True
-
-    @property
-    def accepts_poses(self) -> bool:
-        return True
-
-    def solve(
-        self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
-    ) -> tuple[FloatArray, NDArray[np.int64]]:
-        pose = is_pose(targets)
-        batch = targets.shape[:-2] if pose else targets.shape[:-1]
-        expand = targets[..., None, :, :] if pose else targets[..., None, :]
-        if near is not None:
-            known = np.all(np.isfinite(near), axis=-1)
-            # a configuration with no previous solution has nothing to continue from
-            q, ok = damped_least_squares(chain, expand, np.where(known[..., None], near, 0.0))
-            reason = np.where(ok & known, Reason.FEASIBLE, Reason.NO_IK_SOLUTION)
-            return q, reason.astype(np.int64)
-        rng = np.random.default_rng(self.seed)
-        starts = rng.uniform(-np.pi, np.pi, size=(self.n_starts, chain.n_joints))
-        q, ok = damped_least_squares(chain, expand, np.broadcast_to(starts, (*batch, *starts.shape)))
-        solutions, found = distinct_solutions(q, ok, self.max_solutions, chain.joint_type == REVOLUTE)
-        reason = np.where(found, Reason.FEASIBLE, Reason.NO_IK_SOLUTION).astype(np.int64)
-        return solutions, reason
 
 
 def fit_position_limits(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -11,7 +12,8 @@ from ..kernels.chain import REVOLUTE, Chain, FloatArray, replace_arrays
 from ..kernels.dynamics import inverse_dynamics
 from ..kernels.kinematics import Kinematics, forward_kinematics
 from ..kernels.reasons import Reason
-from .ik import IKSolver, NumericIK, fit_position_limits, is_pose
+from .ik import IKSolver, fit_position_limits, is_pose
+from .ik_numeric import NumericIK
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,8 @@ class RobotModel:
     critic_joint : int
         Zero-based joint whose peak torque enters PACS-T by default.
     ik : IKSolver
-        Inverse-kinematics solver; numeric damped least squares unless a closed form is known.
+        Inverse-kinematics solver; by default :class:`~baseplace.model.ik_numeric.NumericIK`
+        inside ``position_limits``.
     source : str
         Where the parameters come from.
     """
@@ -72,7 +75,7 @@ class RobotModel:
     torque_limits: FloatArray = field(default_factory=lambda: np.zeros(0))
     energy_joints: tuple[int, ...] = ()
     critic_joint: int = 1
-    ik: IKSolver = field(default_factory=NumericIK)
+    ik: IKSolver = cast(IKSolver, None)  # None: numeric IK within position_limits
     source: str = ""
 
     def __post_init__(self) -> None:
@@ -101,6 +104,8 @@ class RobotModel:
                 raise ValueError(f"{self.name}: joint index {j} outside 0..{n - 1}")
         if np.any(self.position_limits[:, 0] > self.position_limits[:, 1]):
             raise ValueError(f"{self.name}: a position limit has low > high")
+        if self.ik is None:
+            object.__setattr__(self, "ik", NumericIK.for_chain(self.chain, self.position_limits))
 
     @property
     def n_joints(self) -> int:
@@ -181,18 +186,24 @@ class RobotModel:
         batch = target.shape[:-2] if is_pose(target) else target.shape[:-1]
         finite = np.all(np.isfinite(target), axis=(-2, -1) if is_pose(target) else -1)
         target = np.where(finite.reshape(*batch, *([1] * (target.ndim - len(batch)))), target, 0.0)
-        q, reason = self.ik.solve(self.chain, target, None if near is None else np.asarray(near, dtype=float))
+        labels = tuple(self.ik.labels)
+        if configuration is not None and configuration not in labels:
+            raise ValueError(
+                f"{self.name}: unknown configuration {configuration!r}; choose from {', '.join(labels)}"
+            )
+        previous = None if near is None else np.asarray(near, dtype=float)
+        if previous is not None and configuration is not None and previous.shape[-2] == 1:
+            # near holds the kept configuration only: the solver continues every configuration
+            full = np.full((*previous.shape[:-2], len(labels), previous.shape[-1]), np.nan)
+            full[..., labels.index(configuration), :] = previous[..., 0, :]
+            previous = full
+        q, reason = self.ik.solve(self.chain, target, previous)
         q, within = fit_position_limits(q, self.position_limits, self.revolute)
         reason = np.where((reason == Reason.FEASIBLE) & ~within, Reason.POSITION_LIMIT, reason)
         reason = np.where(finite[..., None], reason, Reason.NOT_FINITE)
         no_solution = np.isin(reason, (Reason.UNREACHABLE, Reason.NO_IK_SOLUTION, Reason.NOT_FINITE))
         q = np.where(no_solution[..., None], np.nan, q)
-        labels = tuple(self.ik.labels)
         if configuration is not None:
-            if configuration not in labels:
-                raise ValueError(
-                    f"{self.name}: unknown configuration {configuration!r}; choose from {', '.join(labels)}"
-                )
             k = labels.index(configuration)
             q, reason, labels = q[..., k : k + 1, :], reason[..., k : k + 1], (configuration,)
         return IKResult(q=q, reason=reason.astype(np.int64), labels=labels)

@@ -15,11 +15,16 @@ check is checked in :mod:`.elements`) and the serial chain from the root link to
   ``Ra_i`` with ``Ra_i e_z = axis_i``, so the joint moves about / along its local z. The placement
   is then ``X_i = Ra_{i-1}^T O_i Ra_i`` (``O_i`` the joint origin, fixed joints in between
   included) and inertials are turned by ``Ra_i^T``.
-* Limits: ``lower``/``upper`` give the position range (``continuous`` joints, and a missing bound,
-  are unlimited), ``velocity`` the rated speed and ``effort`` the rated torque (a missing or
-  non-positive value means not rated, ``inf``). A link without ``<inertial>`` is massless.
+* Limits: ``lower``/``upper`` give the position range (``continuous`` joints are unlimited; a bound
+  not given is 0, as the URDF specification says, with a :class:`RobotFileWarning` when the joint
+  is left with no range; a revolute or prismatic joint without ``<limit>`` is read as unlimited,
+  with a warning), ``velocity`` the rated speed and ``effort`` the rated torque (a missing or
+  non-positive value means not rated, ``inf``). A link without ``<inertial>`` is massless; a chain
+  with no mass at all is read with a warning (its energies are all 0 J).
+* A joint on the chain with ``<mimic>`` is refused (off the chain, as every side joint, it is held
+  at position zero).
 * The tool frame is the tip link's frame; gravity is ``(0, 0, -9.81)`` in the root link's frame.
-  ``<mimic>``, ``<dynamics>`` and ``<calibration>`` are ignored.
+  ``<dynamics>`` and ``<calibration>`` are ignored.
 
 Export (:func:`urdf_from_model`, :func:`save_urdf`) writes one link per body with its inertial, one
 joint per chain joint with axis z (joint offsets folded into the origins, so the same joint values
@@ -31,12 +36,13 @@ Any problem with a file raises :class:`RobotFileError`, whose message names the 
 element.
 """
 
-from .elements import RobotFileError
+from .elements import RobotFileError, RobotFileWarning
 from .read import axis_to_z, load_urdf, parse_urdf
 from .write import matrix_to_rpy, save_urdf, urdf_from_model
 
 __all__ = [
     "RobotFileError",
+    "RobotFileWarning",
     "axis_to_z",
     "load_urdf",
     "matrix_to_rpy",

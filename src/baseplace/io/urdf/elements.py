@@ -18,7 +18,8 @@ yourdfpy is a parser, not a validator, so some things are done here around it:
 * A missing ``ixx``/``iyy``/``izz`` is read by yourdfpy as 1 kg m^2; baseplace has always read
   it as 0 (as the other four), so missing ones are set to ``"0"`` before yourdfpy sees them.
 * A ``<robot>`` without ``name`` is a ``KeyError`` in yourdfpy; the model is named after the file.
-* Elements baseplace ignores (``<visual>``, ``<collision>``, ``<material>``, ``<mimic>``,
+* Elements baseplace ignores (``<visual>``, ``<collision>``, ``<material>``, ``<mimic>`` once
+  the joint it names is noted,
   ``<calibration>``, ``<safety_controller>``, ``<dynamics>``) are removed before yourdfpy parses,
   so that a flaw in one of them (a ``<geometry>`` yourdfpy cannot read, a bad mimic multiplier)
   does not reject a file that is never read for them.
@@ -36,6 +37,7 @@ Every problem is a :class:`RobotFileError` whose message names the file and the 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -57,6 +59,10 @@ IGNORED = ("visual", "collision", "material", "mimic", "calibration", "safety_co
 
 class RobotFileError(ValueError):
     """A robot file is malformed or describes something baseplace cannot model."""
+
+
+class RobotFileWarning(UserWarning):
+    """A robot file is read, but something in it is probably not what its author meant."""
 
 
 @dataclass(frozen=True)
@@ -112,6 +118,7 @@ class Joint:
     upper: float
     velocity: float
     effort: float
+    mimic: str | None = None  # the joint this one follows, if it has <mimic joint=...>
 
 
 def _matrix(value: Any, default: FloatArray) -> FloatArray:
@@ -123,9 +130,13 @@ class ElementReader:
 
     def __init__(self, source: str) -> None:
         self.source = source
+        self.mimics: dict[str, str] = {}  # joint name -> the joint it mimics
 
     def error(self, where: str, problem: str) -> RobotFileError:
         return RobotFileError(f"{self.source}: {where}: {problem}")
+
+    def warn(self, message: str) -> None:
+        warnings.warn(RobotFileWarning(f"{self.source}: {message}"), stacklevel=2)
 
     # --- the document ---------------------------------------------------------------------------
 
@@ -143,6 +154,11 @@ class ElementReader:
         if root.tag != "robot":
             raise self.error(f"<{root.tag}>", "the document element must be <robot>")
         self._check_tree(root)
+        self.mimics = {
+            str(joint.get("name")): str(joint.find("mimic").get("joint", ""))
+            for joint in root.findall("joint")
+            if joint.find("mimic") is not None
+        }
         etree.strip_elements(root, *IGNORED, with_tail=False)
         if root.get("name") is None:
             root.set("name", "")  # yourdfpy requires one; the reader names the model after the file
@@ -258,10 +274,19 @@ class ElementReader:
             value = None if limit is None else getattr(limit, key)
             return default if value is None else float(value)
 
-        lower, upper = given("lower", -np.inf), given("upper", np.inf)
+        # the URDF specification: lower and upper default to 0, and revolute and prismatic
+        # joints must have a <limit>
+        lower, upper = given("lower", 0.0), given("upper", 0.0)
         velocity, effort = given("velocity", np.inf), given("effort", np.inf)
         if kind == "continuous":
             lower, upper = -np.inf, np.inf
+        elif kind in MOVABLE and limit is None:
+            lower, upper = -np.inf, np.inf
+            self.warn(f"{where}: a {kind} joint without <limit> (URDF requires one) is read as unlimited")
+        elif kind in MOVABLE and lower == upper:
+            self.warn(
+                f"{where} <limit>: no range (lower = upper = {lower:g}; a bound not given is 0 in URDF)"
+            )
         if lower > upper:
             raise self.error(f"{where} <limit>", f"lower {lower} > upper {upper}")
         return Joint(
@@ -275,4 +300,5 @@ class ElementReader:
             upper=upper,
             velocity=velocity if velocity > 0 else np.inf,
             effort=effort if effort > 0 else np.inf,
+            mimic=self.mimics.get(joint.name),
         )

@@ -144,6 +144,12 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
             if body is not None:
                 body = body + tree.rigid(joint.child, fixed, next_joint)
             continue
+        if joint.mimic is not None:
+            raise reader.error(
+                f"joint {joint.name!r}",
+                f"mimics joint {joint.mimic!r}: a mimic joint on the chain is not modelled; end the "
+                f"chain before it (tip=) or remove <mimic> to make it a joint of its own",
+            )
         axis_turn = axis_to_z(joint.axis)
         placement = homogeneous(turn.T, np.zeros(3)) @ fixed @ joint.origin
         placement = placement @ homogeneous(axis_turn, np.zeros(3))
@@ -172,6 +178,11 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
         tool_translation=tool[:3, 3],
         gravity=np.array(GRAVITY_M_S2),
     )
+    if not np.any(chain.mass > 0) and not np.any(chain.inertia):
+        reader.warn(
+            "no link on the chain has mass (<inertial>): every torque is zero and every energy "
+            "criterion is 0 J at every base"
+        )
     return RobotModel(
         name=name,
         chain=chain,

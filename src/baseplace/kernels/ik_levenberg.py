@@ -1,0 +1,338 @@
+"""Numeric inverse kinematics in compiled code: Levenberg–Marquardt inside the joint limits.
+
+Each (target, start) pair is refined on its own by damped least squares on the tool's error (the
+point's offset [m] and, for a pose, the rotation vector that takes the tool onto the target
+[rad]), with the damping adapted as Levenberg–Marquardt does (a step that does not lower the error
+is refused and the damping raised). After every step each limited joint is put back inside its
+range (a projected method): a solution is inside the limits by construction, so feasibility is
+judged before anything is kept or deduplicated, and no reachable in-limit solution is lost to one
+outside the range.
+
+A target farther from the first joint's axis point than the chain's total length is out of reach
+and is not iterated on: on a grid of bases most of the unreachable ones end there at once.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .chain import PRISMATIC, Chain, FloatArray
+from .compiled import serial_and_parallel
+
+#: Error norm [m and rad] under which a start has converged.
+TOLERANCE = 1e-10
+#: Largest change of any joint in one step [rad or m]: farther steps overshoot.
+MAX_STEP = 0.5
+
+
+@numba.njit(cache=True, nogil=True, fastmath={"contract"})
+def tool_and_jacobian(
+    q: FloatArray,
+    offset: FloatArray,
+    place_r: FloatArray,
+    place_p: FloatArray,
+    prismatic: NDArray[np.bool_],
+    tool_r: FloatArray,
+    tool_p: FloatArray,
+    rot: FloatArray,
+    pos: FloatArray,
+    jac: FloatArray,
+    axes: FloatArray,
+) -> None:
+    """Tool pose (``rot`` (3, 3), ``pos`` (3,)) and geometric Jacobian ``jac`` (6, n) at ``q``,
+    all in the base frame; ``jac`` rows 0–2 linear, 3–5 angular. ``axes`` (n, 6) is workspace
+    (each joint's axis and origin)."""
+    n = q.shape[0]
+    # the running body frame, row-major, and its origin
+    r = np.eye(3)
+    px = py = pz = 0.0
+    for i in range(n):
+        px += r[0, 0] * place_p[i, 0] + r[0, 1] * place_p[i, 1] + r[0, 2] * place_p[i, 2]
+        py += r[1, 0] * place_p[i, 0] + r[1, 1] * place_p[i, 1] + r[1, 2] * place_p[i, 2]
+        pz += r[2, 0] * place_p[i, 0] + r[2, 1] * place_p[i, 1] + r[2, 2] * place_p[i, 2]
+        x = q[i] + offset[i]
+        c, s = (1.0, 0.0) if prismatic[i] else (math.cos(x), math.sin(x))
+        for a in range(3):
+            # columns of r . P, then turned about the new z by x
+            c0 = r[a, 0] * place_r[i, 0, 0] + r[a, 1] * place_r[i, 1, 0] + r[a, 2] * place_r[i, 2, 0]
+            c1 = r[a, 0] * place_r[i, 0, 1] + r[a, 1] * place_r[i, 1, 1] + r[a, 2] * place_r[i, 2, 1]
+            c2 = r[a, 0] * place_r[i, 0, 2] + r[a, 1] * place_r[i, 1, 2] + r[a, 2] * place_r[i, 2, 2]
+            r[a, 0] = c0 * c + c1 * s
+            r[a, 1] = -c0 * s + c1 * c
+            r[a, 2] = c2
+        axes[i, 0], axes[i, 1], axes[i, 2] = r[0, 2], r[1, 2], r[2, 2]
+        axes[i, 3], axes[i, 4], axes[i, 5] = px, py, pz
+        if prismatic[i]:
+            px += r[0, 2] * x
+            py += r[1, 2] * x
+            pz += r[2, 2] * x
+    for a in range(3):
+        for b in range(3):
+            rot[a, b] = r[a, 0] * tool_r[0, b] + r[a, 1] * tool_r[1, b] + r[a, 2] * tool_r[2, b]
+    pos[0] = px + r[0, 0] * tool_p[0] + r[0, 1] * tool_p[1] + r[0, 2] * tool_p[2]
+    pos[1] = py + r[1, 0] * tool_p[0] + r[1, 1] * tool_p[1] + r[1, 2] * tool_p[2]
+    pos[2] = pz + r[2, 0] * tool_p[0] + r[2, 1] * tool_p[1] + r[2, 2] * tool_p[2]
+    for i in range(n):
+        zx, zy, zz = axes[i, 0], axes[i, 1], axes[i, 2]
+        if prismatic[i]:
+            jac[0, i], jac[1, i], jac[2, i] = zx, zy, zz
+            jac[3, i] = jac[4, i] = jac[5, i] = 0.0
+        else:
+            lx, ly, lz = pos[0] - axes[i, 3], pos[1] - axes[i, 4], pos[2] - axes[i, 5]
+            jac[0, i] = zy * lz - zz * ly
+            jac[1, i] = zz * lx - zx * lz
+            jac[2, i] = zx * ly - zy * lx
+            jac[3, i], jac[4, i], jac[5, i] = zx, zy, zz
+
+
+@numba.njit(cache=True, nogil=True)
+def rotation_vector(m: FloatArray, out: FloatArray) -> None:
+    """The rotation vector (axis times angle [rad]) of a rotation matrix ``m`` (3, 3)."""
+    cos = min(1.0, max(-1.0, 0.5 * (m[0, 0] + m[1, 1] + m[2, 2] - 1.0)))
+    angle = math.acos(cos)
+    vx, vy, vz = m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]
+    if angle < 1e-7:
+        out[0], out[1], out[2] = 0.5 * vx, 0.5 * vy, 0.5 * vz
+        return
+    if angle < math.pi - 1e-6:
+        k = angle / (2.0 * math.sin(angle))
+        out[0], out[1], out[2] = k * vx, k * vy, k * vz
+        return
+    # near a half turn the antisymmetric part vanishes: the axis is in the symmetric part
+    i = 0
+    if m[1, 1] > m[i, i]:
+        i = 1
+    if m[2, 2] > m[i, i]:
+        i = 2
+    out[i] = math.sqrt(max(0.0, (m[i, i] - cos) / (1.0 - cos)))
+    for j in range(3):
+        if j != i:
+            out[j] = (m[i, j] + m[j, i]) / (2.0 * (1.0 - cos) * out[i])
+    sign = 1.0 if out[0] * vx + out[1] * vy + out[2] * vz >= 0.0 else -1.0
+    norm = math.sqrt(out[0] ** 2 + out[1] ** 2 + out[2] ** 2)
+    for j in range(3):
+        out[j] = sign * angle * out[j] / norm
+
+
+@numba.njit(cache=True, nogil=True)
+def tool_error(
+    target_r: FloatArray, target_p: FloatArray, rows: int, rot: FloatArray, pos: FloatArray, err: FloatArray
+) -> float:
+    """The error ``err`` (rows,) of a tool pose against a target and its norm: 3 rows for a point,
+    6 for a pose."""
+    for a in range(3):
+        err[a] = target_p[a] - pos[a]
+    if rows == 6:
+        m = np.empty((3, 3))  # target . tool^T
+        for a in range(3):
+            for b in range(3):
+                m[a, b] = target_r[a, 0] * rot[b, 0] + target_r[a, 1] * rot[b, 1] + target_r[a, 2] * rot[b, 2]
+        rotation_vector(m, err[3:6])
+    total = 0.0
+    for a in range(rows):
+        total += err[a] * err[a]
+    return math.sqrt(total)
+
+
+@numba.njit(cache=True, nogil=True)
+def damped_step(jac: FloatArray, err: FloatArray, rows: int, damping: float, step: FloatArray) -> None:
+    """``step = J^T (J J^T + damping I)^-1 err`` with the first ``rows`` rows of ``jac``, by a
+    Cholesky factorisation of the rows x rows system (at most 6 x 6), for any number of joints."""
+    n = jac.shape[1]
+    a = np.empty((rows, rows))
+    for i in range(rows):
+        for j in range(i + 1):
+            s = 0.0
+            for k in range(n):
+                s += jac[i, k] * jac[j, k]
+            a[i, j] = s
+        a[i, i] += damping
+    for j in range(rows):  # Cholesky, lower triangle in place
+        s = a[j, j]
+        for k in range(j):
+            s -= a[j, k] * a[j, k]
+        a[j, j] = math.sqrt(max(s, 1e-300))
+        for i in range(j + 1, rows):
+            s = a[i, j]
+            for k in range(j):
+                s -= a[i, k] * a[j, k]
+            a[i, j] = s / a[j, j]
+    y = np.empty(rows)
+    for i in range(rows):
+        s = err[i]
+        for k in range(i):
+            s -= a[i, k] * y[k]
+        y[i] = s / a[i, i]
+    for i in range(rows - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, rows):
+            s -= a[k, i] * y[k]
+        y[i] = s / a[i, i]
+    for k in range(n):
+        s = 0.0
+        for i in range(rows):
+            s += jac[i, k] * y[i]
+        step[k] = s
+
+
+@numba.njit(cache=True, nogil=True)
+def refine(
+    q: FloatArray,
+    target_r: FloatArray,
+    target_p: FloatArray,
+    rows: int,
+    low: FloatArray,
+    high: FloatArray,
+    arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
+    max_iterations: int,
+) -> bool:
+    """Levenberg–Marquardt from ``q`` (n,), refined in place inside ``[low, high]``; True when
+    the error ends below :data:`TOLERANCE`."""
+    offset, place_r, place_p, prismatic, tool_r, tool_p = arrays
+    n = q.shape[0]
+    rot, pos, jac, err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
+    new_rot, new_pos, new_jac, new_err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
+    step, trial, axes = np.empty(n), np.empty(n), np.empty((n, 6))
+    tool_and_jacobian(q, offset, place_r, place_p, prismatic, tool_r, tool_p, rot, pos, jac, axes)
+    error = tool_error(target_r, target_p, rows, rot, pos, err)
+    damping = 1e-6
+    for _ in range(max_iterations):
+        if error < TOLERANCE:
+            return True
+        damped_step(jac, err, rows, damping, step)
+        largest = 0.0
+        for k in range(n):
+            largest = max(largest, abs(step[k]))
+        scale = min(1.0, MAX_STEP / largest) if largest > 0.0 else 1.0
+        for k in range(n):
+            trial[k] = min(max(q[k] + scale * step[k], low[k]), high[k])
+        tool_and_jacobian(
+            trial, offset, place_r, place_p, prismatic, tool_r, tool_p, new_rot, new_pos, new_jac, axes
+        )
+        trial_error = tool_error(target_r, target_p, rows, new_rot, new_pos, new_err)
+        if trial_error < error:
+            q[:] = trial
+            rot, new_rot = new_rot, rot
+            pos, new_pos = new_pos, pos
+            jac, new_jac = new_jac, jac
+            err, new_err = new_err, err
+            error = trial_error
+            damping = max(damping / 4.0, 1e-12)
+        else:
+            damping *= 16.0
+            if damping > 1e6:  # stuck against a limit or at a singularity: give up this start
+                break
+    return error < TOLERANCE
+
+
+def _refine_all(
+    targets_r: FloatArray,
+    targets_p: FloatArray,
+    rows: int,
+    starts: FloatArray,
+    low: FloatArray,
+    high: FloatArray,
+    reach: float,
+    origin: FloatArray,
+    arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
+    max_iterations: int,
+    q: FloatArray,
+    converged: NDArray[np.bool_],
+) -> None:
+    """Every start (T, S, n) of every target (T) refined; a NaN start is skipped."""
+    for t in numba.prange(targets_p.shape[0]):
+        distance = 0.0
+        for a in range(3):
+            distance += (targets_p[t, a] - origin[a]) ** 2
+        out_of_reach = math.sqrt(distance) > reach
+        for s in range(starts.shape[1]):
+            q[t, s] = starts[t, s]
+            converged[t, s] = False
+            if out_of_reach or not np.all(np.isfinite(starts[t, s])):
+                continue
+            converged[t, s] = refine(
+                q[t, s], targets_r[t], targets_p[t], rows, low, high, arrays, max_iterations
+            )
+
+
+_refine_serial, _refine_parallel = serial_and_parallel(_refine_all, cache=True, nogil=True)
+#: Targets x starts below which the solver runs on one thread.
+PARALLEL_STARTS = 256
+
+
+def chain_reach(chain: Chain, limits: FloatArray) -> tuple[float, FloatArray]:
+    """A bound on how far the tool gets from the first joint's origin [m], and that origin (3,):
+    the sum of every placement's and the tool's length, plus each prismatic joint's longest
+    travel."""
+    lengths = np.linalg.norm(chain.joint_translation[1:], axis=-1).sum() + np.linalg.norm(
+        chain.tool_translation
+    )
+    longest = np.abs(limits).max(axis=-1) + np.abs(chain.joint_offset)
+    travel = np.where(chain.joint_type == PRISMATIC, longest, 0.0).sum()
+    return float(lengths + travel) * (1.0 + 1e-9) + 1e-9, np.array(chain.joint_translation[0], dtype=float)
+
+
+def solve_from_starts(
+    chain: Chain,
+    targets: FloatArray,
+    starts: FloatArray,
+    limits: FloatArray,
+    max_iterations: int = 100,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Refine every start of every target inside the joint limits.
+
+    Parameters
+    ----------
+    chain : Chain
+    targets : ndarray, shape (T, 3) or (T, 4, 4)
+        Tool points [m] or poses in the base frame.
+    starts : ndarray, shape (T, S, n)
+        Initial joint positions [rad or m]; a start with a NaN is skipped (not converged).
+    limits : ndarray, shape (n, 2)
+        ``[low, high]`` per joint; infinite for an unlimited joint.
+    max_iterations : int
+
+    Returns
+    -------
+    q : ndarray, shape (T, S, n)
+        Refined joint positions, inside ``limits``.
+    converged : ndarray of bool, shape (T, S)
+        Whether the tool reaches the target to :data:`TOLERANCE`.
+    """
+    pose = targets.ndim == 3
+    n_targets = targets.shape[0]
+    targets_r = np.ascontiguousarray(
+        targets[:, :3, :3] if pose else np.broadcast_to(np.eye(3), (n_targets, 3, 3))
+    )
+    targets_p = np.ascontiguousarray(targets[:, :3, 3] if pose else targets)
+    reach, origin = chain_reach(chain, limits)
+    arrays = (
+        np.ascontiguousarray(chain.joint_offset, dtype=float),
+        np.ascontiguousarray(chain.joint_rotation, dtype=float),
+        np.ascontiguousarray(chain.joint_translation, dtype=float),
+        np.ascontiguousarray(chain.joint_type == PRISMATIC),
+        np.ascontiguousarray(chain.tool_rotation, dtype=float),
+        np.ascontiguousarray(chain.tool_translation, dtype=float),
+    )
+    q = np.empty(starts.shape)
+    converged = np.empty(starts.shape[:2], dtype=np.bool_)
+    kernel = _refine_parallel if starts.shape[0] * starts.shape[1] >= PARALLEL_STARTS else _refine_serial
+    kernel(
+        targets_r,
+        targets_p,
+        6 if pose else 3,
+        np.ascontiguousarray(starts, dtype=float),
+        np.ascontiguousarray(limits[:, 0], dtype=float),
+        np.ascontiguousarray(limits[:, 1], dtype=float),
+        reach,
+        origin,
+        arrays,
+        max_iterations,
+        q,
+        converged,
+    )
+    return q, converged

@@ -1,0 +1,258 @@
+"""Numeric inverse kinematics for any chain, with configurations a person can name.
+
+Seeded starts drawn inside the joint limits are refined by the compiled Levenberg–Marquardt of
+:mod:`baseplace.kernels.ik_levenberg`, which keeps every joint inside its range while it iterates.
+Each converged solution is then labelled by the arm's *branch*, from signs of its geometry, where
+the geometry has them:
+
+* shoulder ``front`` / ``back``: the wrist point ahead of or behind the plane of joint 1's axis
+  and joint 2's axis (the sign of ``(w - o1) . (z1 x z2)``);
+* elbow ``up`` / ``down``, when joints 2 and 3 are parallel: the elbow on one side of the
+  shoulder–wrist line or the other (the sign of ``((o3 - o2) x (w - o2)) . z2``);
+* wrist ``noflip`` / ``flip``, for six or more joints: the sign of ``(z4 x z6) . z5``.
+
+Here ``z_i`` and ``o_i`` are joint ``i``'s axis and origin in the base frame and ``w`` is joint 5's
+origin (joint 3's for shorter arms). The signs follow each robot's own axis directions, so a
+label means the same branch at every base of one robot, and the configuration choice can keep one
+branch for a whole cycle; the names need not match those a maker's manual gives.
+
+A redundant arm (seven joints) has a self-motion: a joint held at chosen angles makes it a six-joint
+arm. Joint 3 (the upper arm's rotation of a Panda, iiwa, xArm7 or Kinova Gen3) is held at
+:data:`SELF_MOTION_SAMPLES` angles across its range, and every held angle with every branch is a
+configuration (``j3=+45deg front-up-noflip``), so ``configuration: auto`` picks the cheapest.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
+from ..kernels.ik_levenberg import solve_from_starts
+from ..kernels.kinematics import forward_kinematics
+from ..kernels.reasons import Reason
+from ..kernels.spatial import homogeneous
+
+#: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
+#: (within a turn) either side of its middle (or of 0 when the range holds 0).
+SELF_MOTION_SAMPLES = (-0.5, -0.25, 0.0, 0.25, 0.5)
+#: Tool orientation given to a point target on an arm of six or more joints (the tool's z axis
+#: pointing down), as the built-ins' closed forms do.
+TOOL_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+_PARALLEL = 1e-6  # |z_a x z_b| below this: the axes are parallel
+_CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
+
+
+@dataclass(frozen=True)
+class Branches:
+    """Which branch signs a chain's geometry has (see the module's docstring).
+
+    Attributes
+    ----------
+    joints : tuple of int
+        The zero-based joints the signs are taken on (the free joint of a redundant arm left out).
+    shoulder, elbow, wrist : bool
+    """
+
+    joints: tuple[int, ...]
+    shoulder: bool
+    elbow: bool
+    wrist: bool
+
+    @classmethod
+    def of(cls, chain: Chain, joints: tuple[int, ...]) -> Branches:
+        frames = forward_kinematics(chain, np.zeros(chain.n_joints)).frames
+        axes = frames[list(joints)][:, :3, 2]
+        revolute = chain.joint_type[list(joints)] == REVOLUTE
+
+        def cross(a: int, b: int) -> float:
+            return float(np.linalg.norm(np.cross(axes[a], axes[b])))
+
+        has = len(joints)
+        shoulder = has >= 3 and bool(revolute[:2].all()) and cross(0, 1) > _CROSSING
+        elbow = has >= 3 and bool(revolute[1:3].all()) and cross(1, 2) < _PARALLEL
+        wrist = has >= 6 and bool(revolute[3:6].all())
+        return cls(joints, shoulder, elbow, wrist)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Branch labels in the order of :meth:`code`; ``("any",)`` when there is no sign."""
+        parts = [
+            pair
+            for pair, used in (
+                (("front", "back"), self.shoulder),
+                (("up", "down"), self.elbow),
+                (("noflip", "flip"), self.wrist),
+            )
+            if used
+        ]
+        return tuple("-".join(p) for p in itertools.product(*parts)) if parts else ("any",)
+
+    def code(self, chain: Chain, q: FloatArray) -> NDArray[np.int64]:
+        """Index into :attr:`names` of the branch of each solution q (..., n)."""
+        j = self.joints
+        frames = np.take(forward_kinematics(chain, q).frames, list(j), axis=-3)  # (..., len(j), 4, 4)
+        z = frames[..., :3, 2]
+        o = frames[..., :3, 3]
+        wrist = o[..., 4, :] if len(j) >= 5 else o[..., min(2, len(j) - 1), :]
+        code = np.zeros(q.shape[:-1], dtype=np.int64)
+        if self.shoulder:
+            ahead = np.einsum("...i,...i", wrist - o[..., 0, :], np.cross(z[..., 0, :], z[..., 1, :]))
+            code = 2 * code + (ahead < 0)
+        if self.elbow:
+            side = np.einsum(
+                "...i,...i", np.cross(o[..., 2, :] - o[..., 1, :], wrist - o[..., 1, :]), z[..., 1, :]
+            )
+            code = 2 * code + (side < 0)
+        if self.wrist:
+            flip = np.einsum("...i,...i", np.cross(z[..., 3, :], z[..., 5, :]), z[..., 4, :])
+            code = 2 * code + (flip < 0)
+        return code
+
+
+@dataclass(frozen=True, eq=False)
+class NumericIK:
+    """Numeric IK inside the joint limits, one configuration per branch (and held self-motion angle).
+
+    Build it with :meth:`for_chain`. Without ``near``, every seeded start is refined and each
+    configuration keeps the first converged solution (in start order) on its branch; a target none
+    of the starts reaches is tried again from :attr:`retry_starts` more. With ``near`` (the previous
+    point of a move), each configuration is refined from its own previous solution and must stay on
+    its branch, so a configuration is one branch along the whole cycle.
+
+    Attributes
+    ----------
+    limits : ndarray, shape (n, 2)
+        Joint ranges the solutions stay in [rad or m].
+    branches : Branches
+    free_joint : int or None
+        The held joint of a redundant arm.
+    free_values : tuple of float
+        Its held positions [rad or m], one set of configurations each.
+    n_starts, retry_starts, max_iterations, seed : int
+    """
+
+    limits: FloatArray
+    branches: Branches
+    free_joint: int | None = None
+    free_values: tuple[float, ...] = ()
+    n_starts: int = 64
+    retry_starts: int = 128
+    max_iterations: int = 40
+    seed: int = 0
+
+    @classmethod
+    def for_chain(cls, chain: Chain, limits: FloatArray, **options: int) -> NumericIK:
+        """The solver of a chain with these joint ranges (``options``: ``n_starts`` ...)."""
+        n = chain.n_joints
+        limits = np.array(limits, dtype=float)
+        free: int | None = None
+        values: tuple[float, ...] = ()
+        if n == 7:
+            free = 2
+            low, high = limits[free]
+            span = (max(low, -np.pi), min(high, np.pi))
+            middle = 0.0 if span[0] <= 0.0 <= span[1] else 0.5 * (span[0] + span[1])
+            half = 0.5 * (span[1] - span[0])
+            values = tuple(
+                sorted({float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES})
+            )
+        joints = tuple(j for j in range(n) if j != free)
+        return cls(limits, Branches.of(chain, joints), free, values, **options)
+
+    @property
+    def is_numeric(self) -> bool:
+        return True
+
+    @property
+    def accepts_poses(self) -> bool:
+        return True
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        names = self.branches.names
+        if self.free_joint is None:
+            return names
+        held = [f"j{self.free_joint + 1}={np.degrees(v):+.0f}deg" for v in self.free_values]
+        return tuple(f"{h} {b}" if b != "any" else h for h in held for b in names)
+
+    def _held_limits(self) -> list[FloatArray]:
+        """The joint ranges of each set of configurations (the free joint held)."""
+        if self.free_joint is None:
+            return [self.limits]
+        out = []
+        for v in self.free_values:
+            held = self.limits.copy()
+            held[self.free_joint] = v
+            out.append(held)
+        return out
+
+    def _starts(self, chain: Chain, count: int, limits: FloatArray, salt: int) -> FloatArray:
+        """Seeded starts (count, n) inside ``limits`` (an unlimited joint within a turn, or 1 m),
+        the same for every target."""
+        rng = np.random.default_rng([self.seed, salt])
+        reach = np.where(chain.joint_type == PRISMATIC, 1.0, np.pi)
+        low = np.where(np.isfinite(limits[:, 0]), limits[:, 0], -reach)
+        high = np.where(np.isfinite(limits[:, 1]), limits[:, 1], reach)
+        return rng.uniform(low, high, size=(count, len(low)))
+
+    def solve(
+        self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
+    ) -> tuple[FloatArray, NDArray[np.int64]]:
+        pose = targets.ndim >= 2 and targets.shape[-2:] == (4, 4)
+        batch = targets.shape[:-2] if pose else targets.shape[:-1]
+        flat = targets.reshape(-1, 4, 4) if pose else targets.reshape(-1, 3)
+        if not pose and chain.n_joints >= 6:
+            flat = homogeneous(np.broadcast_to(TOOL_DOWN, (len(flat), 3, 3)), flat)
+        names = self.branches.names
+        sets = self._held_limits()
+        k, n = len(sets) * len(names), chain.n_joints
+        q = np.full((len(flat), k, n), np.nan)
+        found = np.zeros((len(flat), k), dtype=bool)
+        previous = None if near is None else np.asarray(near, dtype=float).reshape(len(flat), k, n)
+        for s, limits in enumerate(sets):
+            cols = slice(s * len(names), (s + 1) * len(names))
+            if previous is not None:  # continue each configuration from the previous point
+                refined, ok = solve_from_starts(chain, flat, previous[:, cols], limits, self.max_iterations)
+                same = np.zeros(ok.shape, dtype=bool)
+                same[ok] = self.branches.code(chain, refined[ok]) == np.nonzero(ok)[1]
+                q[:, cols] = refined
+                found[:, cols] = same
+            # where that did not stay on the branch (or there was no previous point): every start
+            self._fill(chain, flat, limits, q[:, cols], found[:, cols], s)
+        q[~found] = np.nan
+        reason = np.where(found, Reason.FEASIBLE, Reason.NO_IK_SOLUTION).astype(np.int64)
+        return q.reshape(*batch, k, n), reason.reshape(*batch, k)
+
+    def _fill(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+        salt: int,
+    ) -> None:
+        """For each target (T) and branch not ``found`` yet, the first converged solution on the
+        branch, into q (T, b, n)."""
+        todo = np.flatnonzero(~found.all(axis=1))
+        for round_, count in enumerate((self.n_starts, self.retry_starts)):
+            if len(todo) == 0 or count == 0:
+                break
+            starts = np.broadcast_to(
+                self._starts(chain, count, limits, 2 * salt + round_), (len(todo), count, chain.n_joints)
+            )
+            refined, ok = solve_from_starts(chain, targets[todo], starts.copy(), limits, self.max_iterations)
+            codes = np.full(ok.shape, -1)
+            codes[ok] = self.branches.code(chain, refined[ok])  # FK of the converged starts only
+            for b in range(q.shape[1]):
+                on_branch = codes == b
+                first = np.argmax(on_branch, axis=1)
+                hit = on_branch.any(axis=1) & ~found[todo, b]
+                rows = todo[hit]
+                q[rows, b] = refined[hit, first[hit]]
+                found[rows, b] = True
+            todo = todo[~found[todo].any(axis=1)]  # nothing found at all: more starts
