@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import COARSE_TASK
+from helpers import COARSE_TASK, example_robot_data
 
 import baseplace as bp
 from baseplace import study
@@ -142,8 +142,10 @@ def test_ik_solvers_say_what_they_can_do(tmp_path: Path) -> None:
     assert ur.ik.accepts_poses and not ur.ik.is_numeric
     path = tmp_path / "ur5e.urdf"
     save_urdf(ur, path)
-    from_urdf = load_urdf(path)
-    assert from_urdf.ik.is_numeric and from_urdf.ik.accepts_poses
+    from_urdf = load_urdf(path)  # recognised: the built-in's closed form
+    assert not from_urdf.ik.is_numeric and from_urdf.ik.accepts_poses
+    panda = load_urdf(example_robot_data("panda_description/urdf/panda.urdf"), tip="panda_link8")
+    assert panda.ik.is_numeric and panda.ik.accepts_poses
     with pytest.raises(ValueError, match="wrist centre"):
         ARM.with_tool(np.eye(3), [0, 0, 0.1])
 

@@ -50,12 +50,12 @@ def flange_poses(
 POSE_TOLERANCE = 1e-10
 
 
-def _finish(
-    chain: Chain, flange: FloatArray, x: FloatArray, ok: NDArray[np.bool_], delicate: NDArray[np.bool_]
+def finish(
+    chain: Chain, flange: FloatArray, q: FloatArray, ok: NDArray[np.bool_], delicate: NDArray[np.bool_]
 ) -> tuple[FloatArray, NDArray[np.int64]]:
-    """User coordinates (``q = x - joint_offset``) and reason codes, after polishing ``delicate``
-    solutions (near a singularity, where the closed form loses digits) by damped least squares."""
-    q = x - chain.joint_offset
+    """Solutions ``q`` (user coordinates, shape (..., k, n), changed in place) and reason codes,
+    after polishing ``delicate`` ones (near a singularity, where the closed form loses digits) by
+    damped least squares on ``chain``; ``flange`` (..., 4, 4) is the last body's target pose."""
     check = ok & delicate
     if np.any(check):
         tool = homogeneous(chain.tool_rotation, chain.tool_translation)
@@ -75,12 +75,12 @@ def _delicate(x: FloatArray, wrist: int, elbow_stretched: float) -> NDArray[np.b
     return (np.abs(np.sin(x[..., wrist])) < 1e-6) | (np.abs(np.cos(x[..., 2] - elbow_stretched)) > 1 - 1e-6)
 
 
-def _check_joints(chain: Chain) -> None:
+def check_joints(chain: Chain) -> None:
     if chain.n_joints != 6:
         raise ValueError(f"closed-form IK is for 6-joint arms, got {chain.n_joints} joints")
 
 
-class _ClosedFormPoses:
+class ClosedFormPoses:
     """What the closed forms of the industrial arms can do: tool poses (and points), no iteration."""
 
     @property
@@ -93,7 +93,7 @@ class _ClosedFormPoses:
 
 
 @dataclass(frozen=True)
-class SphericalWristIK(_ClosedFormPoses):
+class SphericalWristIK(ClosedFormPoses):
     """Closed form for a Puma-type arm: shoulder offset ``d3`` and a spherical wrist.
 
     Attributes
@@ -115,15 +115,21 @@ class SphericalWristIK(_ClosedFormPoses):
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
     ) -> tuple[FloatArray, NDArray[np.int64]]:
-        _check_joints(chain)
+        check_joints(chain)
         flange = flange_poses(chain, np.asarray(targets, dtype=float), self.point_rotation)
+        x, ok, delicate = self.solve_flange(flange)
+        return finish(chain, flange, x - chain.joint_offset, ok, delicate)
+
+    def solve_flange(self, flange: FloatArray) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.bool_]]:
+        """Kinematic angles (..., 8, 6), whether each branch is reachable and whether it is near a
+        singularity (both (..., 8)), for DH frame 6 at ``flange`` (..., 4, 4)."""
         x, ok = puma_ik(flange, self.d1, self.a2, self.a3, self.d3, self.d4)
         stretched = -np.arctan2(self.d4, self.a3)  # where upper arm and forearm line up
-        return _finish(chain, flange, x, ok, _delicate(x, 4, stretched))
+        return x, ok, _delicate(x, 4, stretched)
 
 
 @dataclass(frozen=True)
-class URIK(_ClosedFormPoses):
+class URIK(ClosedFormPoses):
     """Closed form for the Universal Robots geometry.
 
     Attributes
@@ -146,7 +152,13 @@ class URIK(_ClosedFormPoses):
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
     ) -> tuple[FloatArray, NDArray[np.int64]]:
-        _check_joints(chain)
+        check_joints(chain)
         flange = flange_poses(chain, np.asarray(targets, dtype=float), self.point_rotation)
+        x, ok, delicate = self.solve_flange(flange)
+        return finish(chain, flange, x - chain.joint_offset, ok, delicate)
+
+    def solve_flange(self, flange: FloatArray) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.bool_]]:
+        """Kinematic angles (..., 8, 6), whether each branch is reachable and whether it is near a
+        singularity (both (..., 8)), for DH frame 6 at ``flange`` (..., 4, 4)."""
         x, ok = ur_ik(flange, self.d1, self.a2, self.a3, self.d4, self.d5, self.d6)
-        return _finish(chain, flange, x, ok, _delicate(x, 4, 0.0))
+        return x, ok, _delicate(x, 4, 0.0)

@@ -7,14 +7,19 @@ the geometry has them:
 
 * shoulder ``front`` / ``back``: the wrist point ahead of or behind the plane of joint 1's axis
   and joint 2's axis (the sign of ``(w - o1) . (z1 x z2)``);
-* elbow ``up`` / ``down``, when joints 2 and 3 are parallel: the elbow on one side of the
-  shoulder–wrist line or the other (the sign of ``((o3 - o2) x (w - o2)) . z2``);
+* elbow ``up`` / ``down``, when joints 2 and 3 are parallel: the elbow above or below the
+  shoulder–wrist line along joint 1's axis, in the plane square to joint 2's axis (the sign of
+  ``e . z1``, with ``e`` the part of ``o3 - o2`` square to ``w - o2``, both projected on that
+  plane);
 * wrist ``noflip`` / ``flip``, for six or more joints: the sign of ``(z4 x z6) . z5``.
 
 Here ``z_i`` and ``o_i`` are joint ``i``'s axis and origin in the base frame and ``w`` is joint 5's
-origin (joint 3's for shorter arms). The signs follow each robot's own axis directions, so a
-label means the same branch at every base of one robot, and the configuration choice can keep one
-branch for a whole cycle; the names need not match those a maker's manual gives.
+origin (joint 3's for shorter arms); for the elbow of an arm whose joint 4 is parallel to joints 2
+and 3 (a UR), ``w`` is joint 4's origin, the end of the planar arm. The signs follow each robot's
+own axis directions, so a label means the same branch at every base of one robot, and the
+configuration choice can keep one branch for a whole cycle. The closed forms' labels follow the
+same definitions (:mod:`baseplace.model.ik_recognise`): a UR or a Puma solved numerically gets
+the labels of its closed form.
 
 A redundant arm (seven joints) has a self-motion: a joint held at chosen angles makes it a six-joint
 arm. Joint 3 (the upper arm's rotation of a Panda, iiwa, xArm7 or Kinova Gen3) is held at
@@ -38,7 +43,7 @@ from ..kernels.spatial import homogeneous
 
 #: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
 #: (within a turn) either side of its middle (or of 0 when the range holds 0).
-SELF_MOTION_SAMPLES = (-0.5, -0.25, 0.0, 0.25, 0.5)
+SELF_MOTION_SAMPLES = (0.0, -0.25, 0.25, -0.5, 0.5)
 #: Tool orientation given to a point target on an arm of six or more joints (the tool's z axis
 #: pointing down), as the built-ins' closed forms do.
 TOOL_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -55,12 +60,15 @@ class Branches:
     joints : tuple of int
         The zero-based joints the signs are taken on (the free joint of a redundant arm left out).
     shoulder, elbow, wrist : bool
+    planar_arm : bool
+        Joint 4 parallel to joints 2 and 3: the elbow is judged against joint 4's origin.
     """
 
     joints: tuple[int, ...]
     shoulder: bool
     elbow: bool
     wrist: bool
+    planar_arm: bool = False  # joint 4 parallel to joints 2 and 3 (as on a UR)
 
     @classmethod
     def of(cls, chain: Chain, joints: tuple[int, ...]) -> Branches:
@@ -75,7 +83,8 @@ class Branches:
         shoulder = has >= 3 and bool(revolute[:2].all()) and cross(0, 1) > _CROSSING
         elbow = has >= 3 and bool(revolute[1:3].all()) and cross(1, 2) < _PARALLEL
         wrist = has >= 6 and bool(revolute[3:6].all())
-        return cls(joints, shoulder, elbow, wrist)
+        planar = elbow and has >= 4 and cross(1, 3) < _PARALLEL
+        return cls(joints, shoulder, elbow, wrist, planar)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -103,10 +112,16 @@ class Branches:
             ahead = np.einsum("...i,...i", wrist - o[..., 0, :], np.cross(z[..., 0, :], z[..., 1, :]))
             code = 2 * code + (ahead < 0)
         if self.elbow:
-            side = np.einsum(
-                "...i,...i", np.cross(o[..., 2, :] - o[..., 1, :], wrist - o[..., 1, :]), z[..., 1, :]
-            )
-            code = 2 * code + (side < 0)
+            # in the arm's plane (square to joint 2's axis): offsets along the axis do not count
+            z2 = z[..., 1, :]
+            # the arm's end: joint 4's axis on a planar arm, else the wrist point
+            line = (o[..., 3, :] if self.planar_arm else wrist) - o[..., 1, :]
+            elbow = o[..., 2, :] - o[..., 1, :]
+            line = line - np.einsum("...i,...i", line, z2)[..., None] * z2
+            elbow = elbow - np.einsum("...i,...i", elbow, z2)[..., None] * z2
+            along = np.einsum("...i,...i", elbow, line) / np.einsum("...i,...i", line, line)
+            above = np.einsum("...i,...i", elbow - along[..., None] * line, z[..., 0, :])
+            code = 2 * code + (above < 0)
         if self.wrist:
             flip = np.einsum("...i,...i", np.cross(z[..., 3, :], z[..., 5, :]), z[..., 4, :])
             code = 2 * code + (flip < 0)
@@ -133,6 +148,12 @@ class NumericIK:
     free_values : tuple of float
         Its held positions [rad or m], one set of configurations each.
     n_starts, retry_starts, max_iterations, seed : int
+    held_starts : int
+        Starts for a held angle its neighbour's solutions do not reach (the free set is the
+        fallback for those).
+    retry_iterations : int
+        Iterations of each retry start: a pose none of the first starts reaches is often one that
+        converges slowly.
     """
 
     limits: FloatArray
@@ -141,6 +162,8 @@ class NumericIK:
     free_values: tuple[float, ...] = ()
     n_starts: int = 64
     retry_starts: int = 128
+    held_starts: int = 16
+    retry_iterations: int = 100
     max_iterations: int = 40
     seed: int = 0
 
@@ -157,9 +180,9 @@ class NumericIK:
             span = (max(low, -np.pi), min(high, np.pi))
             middle = 0.0 if span[0] <= 0.0 <= span[1] else 0.5 * (span[0] + span[1])
             half = 0.5 * (span[1] - span[0])
-            values = tuple(
-                sorted({float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES})
-            )
+            # the middle first, then outwards: each held angle continues from its neighbour
+            held = dict.fromkeys(float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
+            values = (*held, float("nan"))  # and the joint free, for a pose no held angle reaches
         joints = tuple(j for j in range(n) if j != free)
         return cls(limits, Branches.of(chain, joints), free, values, **options)
 
@@ -176,17 +199,21 @@ class NumericIK:
         names = self.branches.names
         if self.free_joint is None:
             return names
-        held = [f"j{self.free_joint + 1}={np.degrees(v):+.0f}deg" for v in self.free_values]
+        joint = f"j{self.free_joint + 1}"
+        held = [
+            f"{joint} free" if np.isnan(v) else f"{joint}={np.degrees(v):+.0f}deg" for v in self.free_values
+        ]
         return tuple(f"{h} {b}" if b != "any" else h for h in held for b in names)
 
     def _held_limits(self) -> list[FloatArray]:
-        """The joint ranges of each set of configurations (the free joint held)."""
+        """The joint ranges of each set of configurations: the free joint held (or free, NaN)."""
         if self.free_joint is None:
             return [self.limits]
         out = []
         for v in self.free_values:
             held = self.limits.copy()
-            held[self.free_joint] = v
+            if not np.isnan(v):
+                held[self.free_joint] = v
             out.append(held)
         return out
 
@@ -215,17 +242,96 @@ class NumericIK:
         previous = None if near is None else np.asarray(near, dtype=float).reshape(len(flat), k, n)
         for s, limits in enumerate(sets):
             cols = slice(s * len(names), (s + 1) * len(names))
-            if previous is not None:  # continue each configuration from the previous point
-                refined, ok = solve_from_starts(chain, flat, previous[:, cols], limits, self.max_iterations)
-                same = np.zeros(ok.shape, dtype=bool)
-                same[ok] = self.branches.code(chain, refined[ok]) == np.nonzero(ok)[1]
-                q[:, cols] = refined
-                found[:, cols] = same
-            # where that did not stay on the branch (or there was no previous point): every start
-            self._fill(chain, flat, limits, q[:, cols], found[:, cols], s)
+            if previous is None:
+                seeds = None if s == 0 else self._seeds(q, s, len(names))
+                self._fill(chain, flat, limits, q[:, cols], found[:, cols], s, seeds)
+                continue
+            # continue each configuration from the previous point; one that loses its branch there
+            # looks for it again from the seeded starts; one without a previous point stays off
+            had = np.all(np.isfinite(previous[:, cols]), axis=-1)
+            self._continue(chain, flat, limits, previous[:, cols], q[:, cols], found[:, cols])
+            lost = np.flatnonzero((had & ~found[:, cols]).any(axis=1))
+            if len(lost):
+                # the first set and the free one search widely; the other held angles have the
+                # free set as their fallback
+                held = s > 0 and self.free_joint is not None and np.isfinite(self.free_values[s])
+                starts = self._starts(chain, self.held_starts if held else self.n_starts, limits, 2 * s)
+                self._take(
+                    chain,
+                    flat,
+                    limits,
+                    np.broadcast_to(starts, (len(lost), *starts.shape)),
+                    lost,
+                    q[:, cols],
+                    found[:, cols],
+                    self.retry_iterations,
+                )
+            found[:, cols] &= had
         q[~found] = np.nan
         reason = np.where(found, Reason.FEASIBLE, Reason.NO_IK_SOLUTION).astype(np.int64)
         return q.reshape(*batch, k, n), reason.reshape(*batch, k)
+
+    def _seeds(self, q: FloatArray, s: int, per_set: int) -> FloatArray:
+        """Starts for set ``s`` of a redundant arm. A held angle continues the solutions of the set
+        held nearest to it before it (the self-motion is a path: the next held angle is a small
+        step), at the new angle; the joint left free starts, on each branch, from the first held
+        set that has a solution there."""
+        assert self.free_joint is not None
+        values = np.array(self.free_values)
+        sets = q[:, : s * per_set].reshape(len(q), s, per_set, -1)
+        if np.isnan(values[s]):
+            first = np.argmax(np.isfinite(sets[..., 0]), axis=1)  # (T, b)
+            return np.take_along_axis(sets, first[:, None, :, None], axis=1)[:, 0]
+        nearest = int(np.argmin(np.abs(np.nan_to_num(values[:s], nan=np.inf) - values[s])))
+        seeds = sets[:, nearest].copy()
+        seeds[..., self.free_joint] = values[s]
+        return seeds
+
+    def _continue(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        previous: FloatArray,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+    ) -> None:
+        """Each configuration (T, b) refined from its own previous solution, kept if it stays on
+        its branch (a long way from the previous point: the retry's longer iteration count)."""
+        refined, ok = solve_from_starts(
+            chain, targets, np.ascontiguousarray(previous), limits, self.retry_iterations
+        )
+        same = np.zeros(ok.shape, dtype=bool)
+        same[ok] = self.branches.code(chain, refined[ok]) == np.nonzero(ok)[1]
+        q[same] = refined[same]
+        found |= same
+
+    def _take(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        starts: FloatArray,
+        rows: NDArray[np.intp],
+        q: FloatArray,
+        found: NDArray[np.bool_],
+        iterations: int | None = None,
+    ) -> None:
+        """Refine ``starts`` (R, S, n) of the targets ``rows`` and keep, per branch not found yet,
+        the first converged solution on it (S may be the branches, one start each)."""
+        if len(rows) == 0:
+            return
+        refined, ok = solve_from_starts(
+            chain, targets[rows], np.ascontiguousarray(starts), limits, iterations or self.max_iterations
+        )
+        codes = np.full(ok.shape, -1)
+        codes[ok] = self.branches.code(chain, refined[ok])  # FK of the converged starts only
+        for b in range(q.shape[1]):
+            on_branch = codes == b
+            first = np.argmax(on_branch, axis=1)
+            hit = on_branch.any(axis=1) & ~found[rows, b]
+            q[rows[hit], b] = refined[hit, first[hit]]
+            found[rows[hit], b] = True
 
     def _fill(
         self,
@@ -235,24 +341,33 @@ class NumericIK:
         q: FloatArray,
         found: NDArray[np.bool_],
         salt: int,
+        seeds: FloatArray | None,
     ) -> None:
         """For each target (T) and branch not ``found`` yet, the first converged solution on the
-        branch, into q (T, b, n)."""
+        branch, into q (T, b, n): from ``seeds`` (T, b, n) when given (a target that gets some
+        branch from them stops there), else (and then) from the seeded starts, and from
+        :attr:`retry_starts` more for a target none of those reach."""
         todo = np.flatnonzero(~found.all(axis=1))
-        for round_, count in enumerate((self.n_starts, self.retry_starts)):
+        rounds: tuple[int, ...] = (self.n_starts, self.retry_starts)
+        if seeds is not None:
+            self._take(chain, targets, limits, seeds[todo], todo, q, found)
+            todo = todo[~found[todo].any(axis=1)]
+            # a held angle has the free set as its fallback; the free set (the fallback of them
+            # all) has had the middle angle's retry before it
+            rounds = (self.held_starts,) if np.isfinite(self.free_values[salt]) else (self.n_starts,)
+        for round_, count in enumerate(rounds):
             if len(todo) == 0 or count == 0:
                 break
-            starts = np.broadcast_to(
-                self._starts(chain, count, limits, 2 * salt + round_), (len(todo), count, chain.n_joints)
+            starts = self._starts(chain, count, limits, 2 * salt + round_)
+            iterations = self.max_iterations if round_ == 0 else self.retry_iterations  # hard poses
+            self._take(
+                chain,
+                targets,
+                limits,
+                np.broadcast_to(starts, (len(todo), *starts.shape)),
+                todo,
+                q,
+                found,
+                iterations,
             )
-            refined, ok = solve_from_starts(chain, targets[todo], starts.copy(), limits, self.max_iterations)
-            codes = np.full(ok.shape, -1)
-            codes[ok] = self.branches.code(chain, refined[ok])  # FK of the converged starts only
-            for b in range(q.shape[1]):
-                on_branch = codes == b
-                first = np.argmax(on_branch, axis=1)
-                hit = on_branch.any(axis=1) & ~found[todo, b]
-                rows = todo[hit]
-                q[rows, b] = refined[hit, first[hit]]
-                found[rows, b] = True
             todo = todo[~found[todo].any(axis=1)]  # nothing found at all: more starts

@@ -15,11 +15,17 @@ from .problem import FloatArray, InputError, PlacementProblem
 DEFAULT_MAX_GRID = 500_000
 #: Bases sampled to check that some base of a large space reaches the whole task.
 REACH_SAMPLE = 2_000
+#: Bases of the first try of the reach check (each further try doubles it).
+REACH_STEP = 16
 
 
 def check_reachable(problem: PlacementProblem, criterion: Criterion | None = None) -> None:
     """Raise :class:`InputError` if no base of the search space (or of a sample of it) can do
-    the task, saying why the bases fail."""
+    the task, saying why the bases fail.
+
+    The bases are tried a few at a time, the human base first, and the check stops at the first
+    feasible one: on a space a robot mostly reaches it costs one small evaluation.
+    """
     space = problem.space
     if space.size <= REACH_SAMPLE:
         bases = space.bases(space.unravel(np.arange(space.size)))
@@ -27,10 +33,16 @@ def check_reachable(problem: PlacementProblem, criterion: Criterion | None = Non
     else:
         bases = sample_bases(space, REACH_SAMPLE)
         what = f"{len(bases)} bases spread over the search space ({space.size:,} in all)"
-    ev = problem.evaluate(bases, criterion)
-    if ev.feasible.any():
-        return
-    codes, counts = np.unique(ev.reason, return_counts=True)
+    bases = np.vstack([problem.human_base()[None], bases])
+    reasons = []
+    step = REACH_STEP
+    for start in range(0, len(bases), step):
+        ev = problem.evaluate(bases[start : start + step], criterion)
+        if ev.feasible.any():
+            return
+        reasons.append(ev.reason)
+        step *= 2  # few tries where most bases work, few calls where none does
+    codes, counts = np.unique(np.concatenate(reasons), return_counts=True)
     common = Reason(int(codes[np.argmax(counts)])).text
     raise InputError(
         problem.source,

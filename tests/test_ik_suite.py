@@ -1,0 +1,154 @@
+"""One IK test suite that every solver passes: closed forms (built-in and recognised from a URDF),
+numeric six-joint and redundant seven-joint arms, and an eight-joint arm.
+
+For random joint positions inside the limits, the tool pose is computed by Pinocchio from the
+URDF itself (``pin.buildModelFromUrdf``: an implementation nobody here wrote) or, for the
+built-ins, from Pinocchio's model of the chain. Every solution returned must reproduce that pose
+(Pinocchio's forward kinematics again), stay inside the joint limits, and nearly every pose must be
+solved (at least 99.5% of them).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from helpers import example_robot_data, pinocchio_model
+
+from baseplace import RobotModel, load_robot
+from baseplace.io.urdf import RobotFileWarning, load_urdf
+
+#: (URDF of example-robot-data, tip link, the solver it is expected to get)
+URDF_ARMS = {
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", "tool0", "RecognisedIK"),
+    "ur10": ("ur_description/urdf/ur10_robot.urdf", "tool0", "RecognisedIK"),
+    "kinova": ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", "RecognisedIK"),
+    "so100": ("so_arm_description/urdf/so100.urdf", None, "NumericIK"),
+    "z1": ("z1_description/urdf/z1.urdf", "link06", "NumericIK"),
+    "panda": ("panda_description/urdf/panda.urdf", "panda_link8", "NumericIK"),
+    "xarm7": ("xarm_description/urdf/xarm7.urdf", None, "NumericIK"),
+    "tiago": ("tiago_description/robots/tiago_no_hand.urdf", "arm_tool_link", "NumericIK"),
+}
+POSES = 200
+
+
+class PinUrdf:
+    """Pinocchio's forward kinematics of a URDF's tip frame, for baseplace's joint vector."""
+
+    def __init__(self, path: str, tip: str, joint_names: tuple[str, ...]) -> None:
+        self.model = pin.buildModelFromUrdf(path)
+        self.data = self.model.createData()
+        self.frame = self.model.getFrameId(tip)
+        self.joints = [self.model.joints[self.model.getJointId(name)] for name in joint_names]
+
+    def tool(self, q: np.ndarray) -> np.ndarray:
+        out = np.full((*q.shape[:-1], 4, 4), np.nan)
+        for index in np.ndindex(q.shape[:-1]):
+            if not np.all(np.isfinite(q[index])):
+                continue
+            config = pin.neutral(self.model)
+            for joint, value in zip(self.joints, q[index], strict=True):
+                if joint.nq == 2:  # a continuous joint: (cos, sin)
+                    config[joint.idx_q : joint.idx_q + 2] = np.cos(value), np.sin(value)
+                else:
+                    config[joint.idx_q] = value
+            pin.framesForwardKinematics(self.model, self.data, config)
+            out[index] = self.data.oMf[self.frame].homogeneous
+        return out
+
+
+class PinChain:
+    """Pinocchio's forward kinematics of a built-in's chain and tool."""
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.chain = robot.chain
+        self.model = pinocchio_model(robot.chain)
+        self.data = self.model.createData()
+        self.tool_frame = pin.SE3(np.array(robot.chain.tool_rotation), np.array(robot.chain.tool_translation))
+
+    def tool(self, q: np.ndarray) -> np.ndarray:
+        out = np.full((*q.shape[:-1], 4, 4), np.nan)
+        for index in np.ndindex(q.shape[:-1]):
+            if np.all(np.isfinite(q[index])):
+                pin.forwardKinematics(self.model, self.data, q[index] + self.chain.joint_offset)
+                out[index] = (self.data.oMi[self.chain.n_joints] * self.tool_frame).homogeneous
+        return out
+
+
+def robots() -> list[tuple[str, RobotModel, object, str]]:
+    out: list[tuple[str, RobotModel, object, str]] = []
+    for name in ("ur5e", "ur10e", "puma560"):
+        robot = load_robot(name)
+        out.append((name, robot, PinChain(robot), type(robot.ik).__name__))
+    for name, (relative, tip, solver) in URDF_ARMS.items():
+        path = example_robot_data(relative)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RobotFileWarning)  # their joints without <limit>
+            robot = load_urdf(path, tip=tip)
+        tip_link = tip or _leaf(path)
+        out.append((name, robot, PinUrdf(str(path), tip_link, robot.joint_names), solver))
+    return out
+
+
+def _leaf(path: object) -> str:
+    model = pin.buildModelFromUrdf(str(path))
+    return str(model.frames[len(model.frames) - 1].name)
+
+
+ROBOTS = robots()
+
+
+@pytest.mark.parametrize(("name", "robot", "reference", "solver"), ROBOTS, ids=[r[0] for r in ROBOTS])
+def test_every_solution_reaches_the_pose_inside_the_limits(
+    name: str, robot: RobotModel, reference: PinUrdf | PinChain, solver: str
+) -> None:
+    assert type(robot.ik).__name__ == solver
+    low, high = robot.position_limits.T
+    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    q_true = rng.uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), size=(POSES, robot.n_joints))
+    targets = reference.tool(q_true)
+    # baseplace's own kinematics agrees with Pinocchio's on the URDF before anything is solved
+    np.testing.assert_allclose(robot.forward_kinematics(q_true).tool, targets, atol=1e-10)
+    result = robot.inverse_kinematics(targets)
+    solved = result.feasible.any(axis=-1)
+    assert solved.mean() >= 0.995, f"{name}: {solved.mean():.3f} of reachable poses solved"
+    q = result.q[result.feasible]
+    reached = reference.tool(q)
+    expected = np.broadcast_to(targets[:, None], (*result.q.shape[:-1], 4, 4))[result.feasible]
+    assert np.abs(reached - expected).max() < 1e-9
+    assert np.all((q >= low - 1e-9) & (q <= high + 1e-9))
+    assert len(set(robot.ik.labels)) == len(robot.ik.labels)
+
+
+def test_a_redundant_arms_configurations_are_the_same_at_neighbouring_bases() -> None:
+    """A configuration is a branch and a held self-motion angle, found at every base where it
+    exists: its energy along a line of bases 1 cm apart changes smoothly (with solutions kept in
+    the order the numeric solver happened to find them, neighbours' costs jumped by 20%), and the
+    whole line is covered."""
+    import baseplace as bp
+    from baseplace import study
+    from baseplace.kernels.spatial import homogeneous, rpy_to_matrix
+    from baseplace.search import SearchSpace
+
+    panda = next(r for name, r, _, _ in ROBOTS if name == "panda")
+
+    def pose(x: float, y: float, z: float, yaw_deg: float) -> np.ndarray:
+        return homogeneous(rpy_to_matrix(np.radians([180.0, 0.0, yaw_deg])), np.array([x, y, z]))
+
+    task = bp.Task(
+        (
+            bp.Move(pose(0.45, 0.15, 0.20, 0), pose(0.40, -0.20, 0.30, 90), duration_s=2.0),
+            bp.Move(pose(0.40, -0.20, 0.30, 90), pose(0.45, 0.15, 0.20, 0), duration_s=2.0),
+        ),
+        payload_kg=1.0,
+    )
+    space = SearchSpace.from_ranges({"x": "0.02:0.01:0.14", "y": 0.0, "z": 0.0})
+    maps = study.cost_maps(study.PlacementProblem(panda, task, space, bp.Criterion("energy")))
+    energy = maps.energy_j[:, :, 0, 0]  # (configurations, bases)
+    assert maps.feasible.any(axis=0).all()
+    step = np.abs(np.diff(energy, axis=1)) / np.minimum(energy[:, 1:], energy[:, :-1])
+    neighbours = np.isfinite(step)
+    assert neighbours.sum() >= 20  # several configurations along most of the line
+    assert step[neighbours].max() < 0.05
