@@ -23,29 +23,38 @@
 #
 # Search: x -0.6..0.6 m every 0.03 m (41), y -0.2..0.2 m every 0.02 m (21: the pedestal must stay
 # clear of the conveyor and the pallet), z fixed by the pedestal, yaw every 90 deg (4): 3,444
-# bases. Every UR joint has a +-360 deg range and moves the short way, so the base's yaw changes
-# nothing physical: the four yaws give the same feasibility and the same energy at every (x, y)
-# (checked over the whole grid). The yaw axis is kept as that check; it costs 4x the run time.
+# bases. The built-in UR5e takes its masses, inertias and limits from UR's ROS 2 description:
+# every joint has a +-360 deg range except the elbow (+-180 deg), and the +-360 deg joints move
+# the short way. A base yaw only adds to shoulder_pan, whose +-360 deg range absorbs any yaw, so
+# the yaw changes nothing physical: the four yaws give the same feasibility (the same reason and
+# limiting joint at every infeasible base) and the same energy (to 4e-15 relative) at every (x, y)
+# (checked over the whole grid, each yaw evaluated on its own). The yaw axis is kept as that check;
+# baseplace computes the dynamics once for bases that differ by their yaw alone, so it costs about
+# 2x the search time (0.5 s with the yaw fixed), not 4x.
 #
-# What the search found (baseplace 2026-12-12, two runs on a 2-core machine shared with other work:
-# the times are the search itself, the command's wall time with start-up and figures in brackets):
-# - Human base: E = 173.43 J per cycle, feasible (back-up-flip); the swings drive shoulder_pan at
-#   up to 174 deg/s, 97% of the UR5e's rated 180 deg/s; shoulder_lift peaks at 72.9 N m (49%).
-# - Exhaustive optimum (solve --method grid: 3,444 bases in 9-11 s [16-17 s]): (-0.27, -0.10, 0.5),
-#   E = 155.11 J, 10.6% less than the human base (front-up-noflip; every yaw ties, the grid reports
-#   -90). shoulder_pan then peaks at 120 deg/s (67%), wrist_3 at 169 deg/s (94%). The map has two
-#   valleys, one either side of the conveyor-pallet line: x ~ -0.27 and x ~ +0.42 ((0.42, 0, 0.5):
-#   155.11 J, back-up-flip), with the infeasible shoulder_pan strip between them.
-# - PACS (default parameters): (0.42, 0, 0.5), yaw 90, E = 155.11 J (10.6% less; 0.003% above the
-#   optimum, in the other valley) after 234 distinct evaluations, 2.0-2.3 s [6.5-8.6 s].
-# - PACS-T trades energy for shoulder torque: gamma = 1 (compare) finds (-0.09, -0.10, 0.5),
-#   159.01 J with 66.5 N m peak on shoulder_lift instead of the energy optimum's 77.9 N m.
+# What the search found (baseplace 2026-12-16, two runs on a 2-core machine shared with other work:
+# the times are the search itself, the command's wall time with start-up in brackets, both
+# without --out; the times with --out, which also draws the figures, are under Wall times):
+# - Human base: E = 174.95 J per cycle, feasible (back-up-flip); the swings drive shoulder_pan at
+#   up to 174 deg/s, 97% of the UR5e's rated 180 deg/s; shoulder_lift peaks at 73.8 N m (49%).
+# - Exhaustive optimum (solve --method grid: 3,444 bases in 0.9-1.1 s [2.0-2.1 s]): (-0.27, -0.10,
+#   0.5), E = 155.93 J, 10.9% less than the human base (front-up-noflip; every yaw ties, the grid
+#   reports -180). shoulder_pan then peaks at 120 deg/s (67%), wrist_3 at 169 deg/s (94%). The map
+#   has two valleys, one either side of the conveyor-pallet line: x ~ -0.27 and x ~ +0.42
+#   ((0.42, 0, 0.5): 155.94 J, back-up-flip), with the infeasible shoulder_pan strip between them.
+# - PACS (default parameters): (0.42, 0, 0.5), yaw 90, E = 155.94 J (10.9% less; 0.009% above the
+#   optimum, in the other valley) after 209 distinct evaluations, 0.39-0.46 s [1.4-1.7 s].
+# - PACS-T trades energy for shoulder torque: gamma = 1 (compare) finds (-0.06, -0.10, 0.5),
+#   162.39 J with 66.2 N m peak on shoulder_lift instead of the energy optimum's 78.7 N m.
 # - Feasible: 2,376 bases (69.0%). Out of reach: 616 (17.9%, the corners of the box). Rated SPEED
 #   binds at 452 (13.1%): wrist_3 at 308 (x -0.54..-0.36: it turns the swing plus the box's 90 deg;
 #   up to 7% over) and shoulder_pan at 144 (a strip x 0.03..0.12 across the conveyor-pallet line,
 #   where the swing nears 180 deg; up to 5% over), the same bases at every yaw. No joint range
 #   binds. Rated TORQUE never binds with 4 kg: at most 74% of shoulder_lift's 150 N m.
-# - Wall times: evaluate 2 s, solve grid 16-17 s, solve pacs 7-9 s, compare 31-56 s, map 14-17 s.
+# - Wall times: evaluate 1.0 s, solve grid 2.0-2.1 s, solve pacs 1.4-1.7 s, compare 5.7-5.8 s,
+#   map 4.6-5.9 s (it always writes its figure: to out/map without --out). With --out DIR (the
+#   figures; the grid also streams its costs into DIR/solve.sweep so that a stopped run resumes,
+#   at the same search time): solve grid 3.7 s, solve pacs 3.1-3.3 s, compare 8.0-9.6 s.
 #
 # Commands: baseplace evaluate examples/ur5e_palletizing.yaml --base 0 0 0.5 0
 #           baseplace solve | compare | map examples/ur5e_palletizing.yaml [--method grid]

@@ -1,5 +1,6 @@
 """One IK test suite that every solver passes: closed forms (built-in and recognised from a URDF),
-numeric six-joint and redundant seven-joint arms, and an eight-joint arm.
+numeric six-joint and redundant seven-joint arms, longer chains (a torso joint before an arm, a
+humanoid's arm from its waist) and short ones, on the serial arms of ``example-robot-data``.
 
 For random joint positions inside the limits, the tool pose is computed by Pinocchio from the
 URDF itself (``pin.buildModelFromUrdf``: an implementation nobody here wrote) or, for the
@@ -11,6 +12,7 @@ solved (at least 99.5% of them).
 from __future__ import annotations
 
 import warnings
+import zlib
 
 import numpy as np
 import pinocchio as pin
@@ -30,6 +32,14 @@ URDF_ARMS = {
     "panda": ("panda_description/urdf/panda.urdf", "panda_link8", "NumericIK"),
     "xarm7": ("xarm_description/urdf/xarm7.urdf", None, "NumericIK"),
     "tiago": ("tiago_description/robots/tiago_no_hand.urdf", "arm_tool_link", "NumericIK"),
+    "tiago_pro": ("tiago_pro_description/robots/tiago_pro.urdf", "arm_right_tool_link", "NumericIK"),
+    "pr2": ("pr2_description/urdf/pr2.urdf", "r_gripper_tool_frame", "NumericIK"),
+    "baxter": ("baxter_description/urdf/baxter.urdf", "right_gripper", "NumericIK"),
+    "talos": ("talos_data/robots/talos_left_arm.urdf", "gripper_left_base_link", "NumericIK"),
+    "icub_arm": ("icub_description/robots/icub_reduced.urdf", "r_hand_dh_frame", "NumericIK"),
+    "romeo_arm": ("romeo_description/urdf/romeo_small.urdf", "r_wrist", "NumericIK"),
+    "finger_edu": ("finger_edu_description/robots/finger_edu.urdf", None, "NumericIK"),
+    "double_pendulum": ("double_pendulum_description/urdf/double_pendulum.urdf", None, "NumericIK"),
 }
 POSES = 200
 
@@ -106,7 +116,7 @@ def test_every_solution_reaches_the_pose_inside_the_limits(
 ) -> None:
     assert type(robot.ik).__name__ == solver
     low, high = robot.position_limits.T
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))  # the same poses in every run
     q_true = rng.uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), size=(POSES, robot.n_joints))
     targets = reference.tool(q_true)
     # baseplace's own kinematics agrees with Pinocchio's on the URDF before anything is solved

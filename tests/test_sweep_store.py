@@ -73,16 +73,14 @@ def test_a_sweep_with_finished_steps_skips_them(tmp_path: Path) -> None:
 
 
 def test_a_stopped_exhaustive_search_resumes_with_the_result_in_memory(tmp_path: Path) -> None:
-    calls: list[str] = []
-
-    def stop_in_the_second_step(done: int, total: int, note: str) -> None:
-        calls.append(note)
-        if len(calls) == 6:
-            raise KeyboardInterrupt
+    def stop_after_the_first_step(done: int, total: int, note: str) -> None:
+        raise KeyboardInterrupt
 
     criterion = bp.Criterion("pacs-t", gamma=2.0)
     with pytest.raises(KeyboardInterrupt):
-        study.run_method(PROBLEM, "grid", criterion, progress=stop_in_the_second_step, store=tmp_path / "s")
+        study.run_method(PROBLEM, "grid", criterion, progress=stop_after_the_first_step, store=tmp_path / "s")
+    done = np.load(tmp_path / "s" / "done.npy")
+    assert done.tolist() == [True, False]  # two steps of 8,192 bases: the first one is on disk
     resumed = study.run_method(PROBLEM, "grid", criterion, store=tmp_path / "s").result
     whole = study.run_method(PROBLEM, "grid", criterion).result
     np.testing.assert_array_equal(resumed.best_indices, whole.best_indices)

@@ -22,7 +22,7 @@ from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piec
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
-from .kernels.spatial import rot_z, wrap_angle
+from .kernels.spatial import in_base_frames, wrap_angle
 from .kernels.symmetry import turns_about_base_vertical, yaw_sources
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
 from .model.ik import carry_turns
@@ -34,6 +34,20 @@ from .model.task import Criterion, Task
 #: 100 MB, for each thread that has a chunk in hand. This is 2,048 bases of the paper's arm (4
 #: configurations, 33 nodes of a cubic).
 CHUNK_SAMPLES = 270_336
+
+
+# the codes as plain ints in the batched code: numpy compares an array with an IntEnum member
+# five times slower than with an int, which a small batch (a PACS step) notices
+_FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE = (
+    int(code)
+    for code in (
+        Reason.FEASIBLE,
+        Reason.POSITION_LIMIT,
+        Reason.VELOCITY_LIMIT,
+        Reason.TORQUE_LIMIT,
+        Reason.NOT_FINITE,
+    )
+)
 
 
 def configurations(robot: RobotModel, task: Task) -> tuple[str, ...]:
@@ -315,24 +329,24 @@ class _Setup:
         speed_ratio = peak_rate / robot.velocity_limits
         torque_ratio = peak / robot.torque_limits
         for failed, code in (
-            (speed_ratio.max(-1) > 1, Reason.VELOCITY_LIMIT),
-            (torque_ratio.max(-1) > 1, Reason.TORQUE_LIMIT),
-            (~np.isfinite(cost), Reason.NOT_FINITE),
+            (speed_ratio.max(-1) > 1, _VELOCITY_LIMIT),
+            (torque_ratio.max(-1) > 1, _TORQUE_LIMIT),
+            (~np.isfinite(cost), _NOT_FINITE),
         ):
-            reason = np.where((reason == Reason.FEASIBLE) & failed, code, reason)
-        masked = np.where(reason == Reason.FEASIBLE, cost, np.inf)
+            reason = np.where((reason == _FEASIBLE) & failed, code, reason)
+        masked = np.where(reason == _FEASIBLE, cost, np.inf)
         choice, any_ok = _choose_configuration(masked, reason, speed_ratio, torque_ratio)
         rows = np.arange(n_bases)
 
         base_reason = reason[rows, choice]
         limit_ratio = np.where(
-            (base_reason == Reason.VELOCITY_LIMIT)[:, None],
+            (base_reason == _VELOCITY_LIMIT)[:, None],
             speed_ratio[rows, choice],
             torque_ratio[rows, choice],
         )
-        is_limit = np.isin(base_reason, (Reason.VELOCITY_LIMIT, Reason.TORQUE_LIMIT))
+        is_limit = (base_reason == _VELOCITY_LIMIT) | (base_reason == _TORQUE_LIMIT)
         limit_joint = np.where(is_limit, np.argmax(np.nan_to_num(limit_ratio, nan=-1), -1), -1)
-        on_range = base_reason == Reason.POSITION_LIMIT
+        on_range = base_reason == _POSITION_LIMIT
         limit_joint = np.where(on_range, range_joint[rows, choice], limit_joint)
         bad = ~any_ok
 
@@ -425,7 +439,7 @@ class _Setup:
         the first joint out of its range per configuration (-1 if none), both (N, k)."""
         robot, task = self.robot, self.task
         targets = np.stack([p for m in task.moves for p in (m.start, m.goal)])  # (2M, 3 | 4, 4)
-        local = _to_base_frame(targets, bases)  # (N, 2M, ...)
+        local = in_base_frames(targets, bases)  # (N, 2M, ...)
         configuration = None if task.configuration == "auto" else task.configuration
         if robot.ik.is_numeric:
             # continue every configuration from the previous point, so a branch stays a branch
@@ -446,9 +460,9 @@ class _Setup:
             q[:, -1] = np.where(limited, q[:, 0], q[:, -1])
         # a configuration fails at its most basic failure over the cycle's points: a point out of
         # reach is reported as such even if another point only breaks a joint's range
-        failed = reasons != Reason.FEASIBLE
+        failed = reasons != _FEASIBLE
         first_failure = np.where(failed, reasons, np.iinfo(np.int64).max).min(axis=1)
-        reason = np.where(failed.any(axis=1), first_failure, Reason.FEASIBLE)
+        reason = np.where(failed.any(axis=1), first_failure, _FEASIBLE)
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
         low, high = robot.position_limits[:, 0], robot.position_limits[:, 1]
         with np.errstate(invalid="ignore"):
@@ -470,27 +484,13 @@ def _choose_configuration(
     limit, the one that misses it by the least.
     """
     cheapest = np.argmin(masked_cost, axis=1)
-    any_ok = (reason == Reason.FEASIBLE).any(axis=1)
-    stage = np.where(reason == Reason.NOT_FINITE, -1, reason)
+    any_ok = (reason == _FEASIBLE).any(axis=1)
+    stage = np.where(reason == _NOT_FINITE, -1, reason)
     furthest = stage == stage.max(axis=1, keepdims=True)
     excess = np.where(
-        reason == Reason.VELOCITY_LIMIT,
+        reason == _VELOCITY_LIMIT,
         speed_ratio.max(-1),
-        np.where(reason == Reason.TORQUE_LIMIT, torque_ratio.max(-1), 0.0),
+        np.where(reason == _TORQUE_LIMIT, torque_ratio.max(-1), 0.0),
     )
     closest = np.argmin(np.where(furthest, np.nan_to_num(excess, nan=np.inf), np.inf), axis=1)
     return np.where(any_ok, cheapest, closest), any_ok
-
-
-def _to_base_frame(targets: FloatArray, bases: FloatArray) -> FloatArray:
-    """World points (P, 3) or poses (P, 4, 4) in the frames of bases (N, 3|4) -> (N, P, ...)."""
-    yaw = bases[:, 3] if bases.shape[1] == 4 else np.zeros(len(bases))
-    rot_t = np.swapaxes(rot_z(yaw), -1, -2)[:, None]  # (N, 1, 3, 3) world -> base
-    origin = bases[:, None, :3]
-    if targets.ndim == 2:
-        return np.asarray(np.einsum("nij,npj->npi", rot_t[:, 0], targets[None] - origin), dtype=np.float64)
-    out = np.zeros((len(bases), *targets.shape))
-    out[..., :3, :3] = rot_t @ targets[None, :, :3, :3]
-    out[..., :3, 3] = np.einsum("nij,npj->npi", rot_t[:, 0], targets[None, :, :3, 3] - origin)
-    out[..., 3, 3] = 1.0
-    return out

@@ -22,35 +22,45 @@
 #
 # Search: x -0.6..0.44 m every 0.04 m (27; the table starts at x = 0.6), y -0.16..0.56 m every
 # 0.04 m (19; the stand must stay outside the machine), z fixed by the stand, yaw every 90 deg (4):
-# 2,052 bases. Every UR joint has a +-360 deg range and moves the short way, so the yaw changes
-# nothing physical: the four yaws give the same feasibility and energy at every (x, y) (checked
-# over the whole grid); the yaw axis is kept as that check.
+# 2,052 bases. The built-in UR10e takes its masses, inertias and limits from UR's ROS 2
+# description: every joint has a +-360 deg range except the elbow (+-180 deg), and the +-360 deg
+# joints move the short way. A base yaw only adds to shoulder_pan, whose +-360 deg range absorbs
+# any yaw, so the yaw changes nothing physical: the four yaws give the same feasibility (the same
+# reason and limiting joint at every infeasible base) and the same energy (to 5e-15 relative) at
+# every (x, y) (checked over the whole grid, each yaw evaluated on its own); the yaw axis is kept
+# as that check.
 #
-# What the search found (baseplace 2026-12-12, two runs on a 2-core machine shared with other work:
-# the times are the search itself, the command's wall time with start-up and figures in brackets):
-# - Human base: E = 362.76 J per cycle, feasible (back-down-flip), shoulder_lift peak 252.3 N m
-#   (76% of its 330 N m rating), shoulder_pan at most 86 deg/s (72% of 120 deg/s).
-# - Exhaustive optimum (solve --method grid: 2,052 bases in 8-13 s [14-20 s]): (0.32, 0.04, 0.5)
-#   (every yaw ties; the grid reports -90), E = 245.46 J: 32.3% less than the human base.
+# What the search found (baseplace 2026-12-16, two runs on a 2-core machine shared with other work:
+# the times are the search itself, the command's wall time with start-up in brackets, both
+# without --out; the times with --out, which also draws the figures, are under Wall times):
+# - Human base: E = 365.20 J per cycle, feasible (back-down-flip), shoulder_lift peak 254.5 N m
+#   (77% of its 330 N m rating), shoulder_pan at most 86 deg/s (72% of 120 deg/s).
+# - Exhaustive optimum (solve --method grid: 2,052 bases in 0.45-0.73 s [1.5-1.8 s]): (0.32, 0.04,
+#   0.5) (every yaw ties; the grid reports -180), E = 249.58 J: 31.7% less than the human base.
 #   Configuration back-down-flip. It sits on the edge of the feasible area: shoulder_pan at
-#   119 deg/s (99% of its 120 deg/s) and shoulder_lift at 287.3 N m (87% of its rating).
+#   119 deg/s (99% of its 120 deg/s) and shoulder_lift at 288.6 N m (87% of its rating).
 # - Elbow-down (both the human base and the optimum): baseplace checks no collisions, and at the
 #   optimum the elbow is at (0.87, -0.20) and 0.54 m high while the blank is picked, i.e. under the
 #   table top (the human base's elbow, at (0.54, -0.05) and 0.51 m, grazes the table's edge).
 #   With the elbow kept up (configuration: back-up-flip, the cheapest elbow-up one) the optimum is
-#   (0.20, 0.20, 0.5), E = 397.46 J: 22.6% less than the human base in that configuration
-#   (513.22 J; 672 feasible bases); front-up-noflip gives (0.24, 0.12, 0.5), 409.45 J (529.98 J).
-# - PACS (default parameters): (0.16, 0, 0.5), yaw 90, E = 248.14 J (31.6% less; 1.1% above the
-#   optimum) after 168 distinct evaluations, 1.3 s [6.6-7.5 s].
-# - PACS-T, gamma = 2 (compare): (0.12, 0.44, 0.5), E = 474.60 J but only 170.3 N m on the shoulder.
+#   (0.20, 0.20, 0.5), E = 399.65 J: 22.4% less than the human base in that configuration
+#   (514.99 J; 672 feasible bases); front-up-noflip gives (0.24, 0.12, 0.5), 411.28 J (532.24 J).
+# - PACS (default parameters): (0.16, 0, 0.5), yaw 90, E = 251.43 J (31.2% less; 0.7% above the
+#   optimum) after 168 distinct evaluations, 0.37-0.39 s [1.4-1.6 s].
+# - PACS-T, gamma = 2 (compare): (0.12, 0.44, 0.5), E = 479.02 J but only 173.2 N m on the shoulder.
 # - Feasible: 712 bases (34.7%). Out of reach: 964 (47.0%: too far from the vise or the table).
 #   Rated SPEED binds at 376 (18.3%): shoulder_pan (120 deg/s) at 344 (x 0.16..0.44, y >= 0.08,
-#   beside the table; up to 39% over), wrist_1 at 32 (x -0.16..0.04, y >= 0.44, close to the
-#   door). No joint range binds. Rated TORQUE does not bind with 10 kg: at most 91% on
-#   shoulder_lift, 88% on the elbow; at the human base the loaded payload can rise to 15 kg (95% on
-#   shoulder_lift) and at 17.5 kg it fails with "shoulder_lift would need 4% more than its rated
+#   beside the table; up to 39% over), the elbow at 32 (x -0.16..0.04, y >= 0.44, close to the
+#   door; up to 138% over: its +-180 deg range makes it turn the long way round on the reach into
+#   the vise; wrist_1, the joint that bound there with a +-360 deg elbow, is up to 83% over too).
+#   No joint range binds. Rated TORQUE does not bind with 10 kg: at most 91% on shoulder_lift,
+#   89% on the elbow; at the human base the loaded payload can rise to 15 kg (96% on
+#   shoulder_lift) and at 17.5 kg it fails with "shoulder_lift would need 5% more than its rated
 #   torque" (the UR10e's rated payload is 12.5 kg).
-# - Wall times: evaluate 2 s, solve grid 14-20 s, solve pacs 7-8 s, compare 36-45 s, map 14-15 s.
+# - Wall times: evaluate 1.1-1.2 s, solve grid 1.5-1.8 s, solve pacs 1.4-1.6 s, compare 4.8-5.5 s,
+#   map 4.0-4.7 s (it always writes its figure: to out/map without --out). With --out DIR (the
+#   figures; the grid also streams its costs into DIR/solve.sweep so that a stopped run resumes,
+#   at the same search time): solve grid 3.1 s, solve pacs 3.2 s, compare 8.6-8.9 s.
 #
 # Commands: baseplace evaluate examples/ur10e_machine_tending.yaml --base 0 0.2 0.5 0
 #           baseplace solve | compare | map examples/ur10e_machine_tending.yaml [--method grid]

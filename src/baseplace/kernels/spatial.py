@@ -63,3 +63,18 @@ def wrap_angle(angle: ArrayLike) -> FloatArray:
     """Wrap angles into [-pi, pi)."""
     a = np.asarray(angle, dtype=float)
     return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def in_base_frames(targets: FloatArray, bases: FloatArray) -> FloatArray:
+    """World points (P, 3) or poses (P, 4, 4) in the frames of bases (N, 3 | 4): ``x, y, z`` [m]
+    and optionally a yaw [rad] about the vertical; shape (N, P, 3) or (N, P, 4, 4)."""
+    yaw = bases[:, 3] if bases.shape[1] == 4 else np.zeros(len(bases))
+    rot_t = np.swapaxes(rot_z(yaw), -1, -2)[:, None]  # (N, 1, 3, 3) world -> base
+    origin = bases[:, None, :3]
+    if targets.ndim == 2:
+        return np.asarray(np.einsum("nij,npj->npi", rot_t[:, 0], targets[None] - origin), dtype=np.float64)
+    out = np.zeros((len(bases), *targets.shape))
+    out[..., :3, :3] = rot_t @ targets[None, :, :3, :3]
+    out[..., :3, 3] = np.einsum("nij,npj->npi", rot_t[:, 0], targets[None, :, :3, 3] - origin)
+    out[..., 3, 3] = 1.0
+    return out

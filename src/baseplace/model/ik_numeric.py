@@ -352,9 +352,9 @@ class NumericIK:
         if seeds is not None:
             self._take(chain, targets, limits, seeds[todo], todo, q, found)
             todo = todo[~found[todo].any(axis=1)]
-            # a held angle has the free set as its fallback; the free set (the fallback of them
-            # all) has had the middle angle's retry before it
-            rounds = (self.held_starts,) if np.isfinite(self.free_values[salt]) else (self.n_starts,)
+            # a held angle has the free set as its fallback, which searches as widely as the first
+            if np.isfinite(self.free_values[salt]):
+                rounds = (self.held_starts,)
         for round_, count in enumerate(rounds):
             if len(todo) == 0 or count == 0:
                 break

@@ -13,8 +13,8 @@ from .robot import RobotModel
 BUILTIN_ROBOTS: dict[str, tuple[Callable[[], RobotModel], str]] = {
     "paper-arm": (paper_arm, "the paper's normalised 6-DOF arm: 1 m links, 10 kg thin bars"),
     "puma560": (puma560, "Unimation Puma 560: Armstrong-Khatib-Burdick parameters, Corke's DH"),
-    "ur5e": (ur5e, "Universal Robots UR5e: UR's published DH, masses and centres of mass"),
-    "ur10e": (ur10e, "Universal Robots UR10e: UR's published DH, masses and centres of mass"),
+    "ur5e": (ur5e, "Universal Robots UR5e: UR's DH, masses, inertias and limits (ROS 2 description)"),
+    "ur10e": (ur10e, "Universal Robots UR10e: UR's DH, masses, inertias and limits (ROS 2 description)"),
 }
 
 

@@ -201,7 +201,10 @@ class RobotModel:
         q, within = fit_position_limits(q, self.position_limits, self.revolute)
         reason = np.where((reason == Reason.FEASIBLE) & ~within, Reason.POSITION_LIMIT, reason)
         reason = np.where(finite[..., None], reason, Reason.NOT_FINITE)
-        no_solution = np.isin(reason, (Reason.UNREACHABLE, Reason.NO_IK_SOLUTION, Reason.NOT_FINITE))
+        # no joint values to show for these (np.isin costs more than the comparisons here)
+        no_solution = (
+            (reason == Reason.UNREACHABLE) | (reason == Reason.NO_IK_SOLUTION) | (reason == Reason.NOT_FINITE)
+        )
         q = np.where(no_solution[..., None], np.nan, q)
         if configuration is not None:
             k = labels.index(configuration)

@@ -13,11 +13,15 @@ import numpy as np
 from ..evaluate import Evaluation, make_objective
 from ..model.task import Criterion
 from ..search import METHODS, ParameterError, SearchResult, SearchSpace, method
+from ..search.objective import sanitize_costs
 from ..search.result import build_result
 from .checks import DEFAULT_MAX_GRID, check_grid_size
-from .cost_maps import cost_maps
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote, sweep_chunk
+from .store import SweepStore
+
+#: The array of a stored exhaustive search: one criterion's cost per base.
+COST: dict[str, tuple[type, Any]] = {"cost": (np.float64, np.nan)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,8 +90,8 @@ def run_method(
         A Dask cluster for the exhaustive search's bases (same result); the other methods
         ignore it.
     store : path, optional
-        For the exhaustive search: a folder its sweep streams into, which a stopped run resumes
-        from (see :func:`~.cost_maps.cost_maps`); the same result. The other methods ignore it.
+        For the exhaustive search: a folder its costs stream into, which a stopped run resumes
+        from (see :class:`~.store.SweepStore`); the same result. The other methods ignore it.
 
     Raises
     ------
@@ -145,28 +149,45 @@ def _stored_sweep(
     progress: Progress,
     remote: Remote | None,
 ) -> SearchResult:
-    """The exhaustive search's result from cost maps streamed into ``store`` (resumable): the
-    same optimum and cost map as the search in memory (ties to the first base in C order)."""
+    """The exhaustive search, its cost streamed into ``store`` step by step (a stopped run
+    resumes there): the same optimum and cost map as the search in memory, ties to the first
+    base in C order."""
     started = time.perf_counter()
     space: SearchSpace = problem.space
-    maps = cost_maps(problem, criterion, progress, remote=remote, store=store)
-    cost = np.array(maps.cost(criterion)[0], dtype=float)
+    step = sweep_chunk(problem.robot, problem.task)
+    disk = SweepStore(store, problem, criterion, ("auto",), step, COST, criterion.label)
+    if remote is not None:
+        objective = remote.grid_objective(problem, criterion)
+    else:
+        objective = make_objective(problem.robot, problem.task, criterion)
+    cost = disk.arrays["cost"][0]
+    history: list[float] = []
+    calls = 0
+    for start in range(0, space.size, step):
+        stop = min(start + step, space.size)
+        if not disk.is_done(start, stop):
+            cost[start:stop] = sanitize_costs(
+                objective(space.bases(space.unravel(np.arange(start, stop)))), stop - start
+            )
+            calls += 1
+            disk.finish(start, stop)
+        history.append(float(np.min(cost[:stop])))
+        progress(len(history), -(-space.size // step), f"{stop} evaluations, best {history[-1]:.6g}")
     flat = int(np.argmin(cost))
-    found = bool(np.isfinite(cost.flat[flat]))
-    steps = -(-space.size // sweep_chunk(problem.robot, problem.task))
+    found = bool(np.isfinite(cost[flat]))
     return build_result(
         space,
-        float(cost.flat[flat]) if found else float("inf"),
+        float(cost[flat]) if found else float("inf"),
         flat if found else -1,
         method="grid",
         seed=seed,
         started_s=started,
-        history=[float(cost.flat[flat]) if found else float("inf")],
+        history=history,
         trace=np.zeros((0, space.dims)),
         evaluations=space.size,
-        objective_calls=steps,
+        objective_calls=calls,
         message=f"all {space.size} grid points evaluated",
-        cost_map=cost,
+        cost_map=np.array(cost, dtype=float).reshape(space.shape),
     )
 
 

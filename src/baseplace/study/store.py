@@ -1,4 +1,5 @@
-"""Cost maps streamed to disk, so that a sweep of any size resumes where it was stopped.
+"""Sweeps streamed to disk (the cost maps, or one criterion's cost), so that a sweep of any size
+resumes where it was stopped.
 
 A store is a folder: one ``.npy`` file per array of the maps, shape (configurations, bases),
 written through memory maps step by step; ``done.npy``, one flag per step, set only once the
@@ -37,8 +38,9 @@ ARRAYS: dict[str, tuple[type, Any]] = {
 }
 
 
-def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int) -> str:
-    """A digest of everything the maps depend on (and of the step the store is cut into)."""
+def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int, content: str = "maps") -> str:
+    """A digest of everything the arrays depend on (and of the step the store is cut into, and of
+    what the store holds: ``"maps"``, or for one criterion's cost its label)."""
     digest = hashlib.sha256()
 
     def add(value: Any) -> None:
@@ -53,7 +55,7 @@ def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int) -> s
     parts += [robot.name, robot.ik, robot.position_limits, robot.velocity_limits, robot.torque_limits]
     parts += [(m.start, m.goal, m.duration_s, m.payload_kg) for m in task.moves]
     parts += [task.profile, task.payload_kg, task.configuration, space.names, *space.values]
-    parts += [criterion.energy, criterion.energy_joints, criterion.critic_joint, step, __version__]
+    parts += [criterion.energy, criterion.energy_joints, criterion.critic_joint, step, __version__, content]
     for part in parts:
         for value in part if isinstance(part, tuple) else (part,):
             add(value)
@@ -72,6 +74,10 @@ class SweepStore:
         The configurations, one row of every array each.
     step : int
         Bases per step.
+    arrays : dict, optional
+        Name -> (dtype, value of a base not evaluated yet) of the arrays; the maps' by default.
+    content : str
+        What the arrays are, in the fingerprint: ``"maps"``, or the criterion whose cost they hold.
     """
 
     def __init__(
@@ -81,6 +87,8 @@ class SweepStore:
         criterion: Criterion,
         labels: tuple[str, ...],
         step: int,
+        arrays: dict[str, tuple[type, Any]] = ARRAYS,
+        content: str = "maps",
     ):
         self.folder = Path(folder)
         self.step = step
@@ -88,7 +96,7 @@ class SweepStore:
         self.steps = -(-self.size // step)
         manifest = {
             "format": FORMAT,
-            "fingerprint": fingerprint(problem, criterion, step),
+            "fingerprint": fingerprint(problem, criterion, step, content),
             "bases": self.size,
             "configurations": list(labels),
             "step": step,
@@ -108,14 +116,14 @@ class SweepStore:
                     f"holds a sweep of another problem ({found.get('what', 'unknown')}); "
                     "give another folder or remove this one",
                 )
-            self.arrays = {name: open_memmap(self.folder / f"{name}.npy", mode="r+") for name in ARRAYS}
+            self.arrays = {name: open_memmap(self.folder / f"{name}.npy", mode="r+") for name in arrays}
             self.done = open_memmap(self.folder / "done.npy", mode="r+")
             if self.done.shape != (self.steps,) or any(a.shape != shape for a in self.arrays.values()):
                 raise InputError(str(self.folder), "", "the sweep's files are damaged; remove the folder")
             return
         self.folder.mkdir(parents=True, exist_ok=True)
         self.arrays = {}
-        for name, (dtype, blank) in ARRAYS.items():
+        for name, (dtype, blank) in arrays.items():
             array = open_memmap(self.folder / f"{name}.npy", mode="w+", dtype=dtype, shape=shape)
             array[:] = blank
             array.flush()
