@@ -111,10 +111,10 @@ def test_task_and_round_sizes_keep_the_evaluators_chunks(coarse: Path) -> None:
 
 
 def test_multi_round_passes_equal_the_local_ones(scheduler: str, tmp_path: Path) -> None:
-    # 10,201 bases in rounds of 8,192, tasks of 2,048: the absolute work, whose last bit depends
+    # 20,301 bases in rounds of 16,384, tasks of 2,048: the absolute work, whose last bit depends
     # on the evaluator's chunk, must come out as in one process
     path = tmp_path / "fine.yaml"
-    path.write_text(COARSE.replace("0.1:1", "0.02:1"))
+    path.write_text(COARSE.replace("0.1:1", "0.01:1", 1).replace("0.1:1", "0.02:1"))
     problem = load_task_file(path).problem
     with Client(scheduler) as client:
         remote = Remote(client=client, address=scheduler, threads=1, task_chunks=1)

@@ -22,9 +22,9 @@ from baseplace.study.store import ARRAYS
 
 ARM = bp.load_robot("paper-arm")
 TASK = bp.Task((bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
-# 101 x 101 bases: two steps of 8,192 and a tail
+# 201 x 101 bases: a step of 16,384 (8 chunks of 2,048) and a tail
 PROBLEM = bp.PlacementProblem(
-    ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.02:1", "y": "-1:0.02:1", "z": 0})
+    ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
 )
 
 
@@ -80,7 +80,7 @@ def test_a_stopped_exhaustive_search_resumes_with_the_result_in_memory(tmp_path:
     with pytest.raises(KeyboardInterrupt):
         study.run_method(PROBLEM, "grid", criterion, progress=stop_after_the_first_step, store=tmp_path / "s")
     done = np.load(tmp_path / "s" / "done.npy")
-    assert done.tolist() == [True, False]  # two steps of 8,192 bases: the first one is on disk
+    assert done.tolist() == [True, False]  # two steps: the first one is on disk
     resumed = study.run_method(PROBLEM, "grid", criterion, store=tmp_path / "s").result
     whole = study.run_method(PROBLEM, "grid", criterion).result
     np.testing.assert_array_equal(resumed.best_indices, whole.best_indices)
@@ -112,7 +112,7 @@ def test_another_problems_folder_is_refused(tmp_path: Path) -> None:
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_map_killed_and_run_again_gives_the_uninterrupted_map(tmp_path: Path, sig: int) -> None:
     task = tmp_path / "task.yaml"
-    task.write_text(MINIMAL_TASK)  # 40,401 bases: five steps
+    task.write_text(MINIMAL_TASK)  # 40,401 bases: three steps
     command = [sys.executable, "-m", "baseplace.cli", "map", str(task), "--quiet"]
     whole = subprocess.run([*command, "--out", str(tmp_path / "whole")], capture_output=True, timeout=300)
     assert whole.returncode == 0, whole.stderr

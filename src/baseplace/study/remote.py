@@ -27,7 +27,7 @@ from .problem import FloatArray, InputError, PlacementProblem
 LOCAL = "local"
 #: Evaluator chunks (:func:`~baseplace.evaluate.chunk_bases`) per step of a sweep in this process:
 #: one objective call of the exhaustive search, one progress step of the cost maps.
-SWEEP_CHUNKS = 4
+SWEEP_CHUNKS = 8
 #: Dask tasks per worker thread in one round trip: keeps every worker busy while a round ends.
 TASKS_PER_THREAD = 2
 #: Longest wait [s] for a scheduler to answer.
