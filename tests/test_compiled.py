@@ -19,12 +19,14 @@ import pytest
 
 import baseplace as bp
 from baseplace import evaluate
-from baseplace.kernels import compiled, dynamics, move, quadrature
+from baseplace.kernels import compiled, dynamics, ik_levenberg, move, quadrature
+from baseplace.model.ik_numeric import NumericIK
 
 PAIRS = [
     (dynamics._rnea_serial, dynamics._rnea_parallel),
     (quadrature._move_criteria_serial, quadrature._move_criteria_parallel),
     (move._fused_serial, move._fused_parallel),
+    (ik_levenberg._refine_serial, ik_levenberg._refine_parallel),
 ]
 
 # inverse dynamics of a few samples (the serial kernel) or of many (the parallel one), then
@@ -69,8 +71,19 @@ def test_map_on_threads_keeps_the_order_of_its_items(monkeypatch: pytest.MonkeyP
     assert compiled.map_on_threads(lambda x: x * x, list(range(50))) == [x * x for x in range(50)]
 
 
-def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.MonkeyPatch) -> None:
-    robot = bp.load_robot("ur5e")
+@pytest.mark.parametrize("ik", ["closed form", "numeric"])
+def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.MonkeyPatch, ik: str) -> None:
+    ur = bp.load_robot("ur5e")
+    robot = (
+        ur
+        if ik == "closed form"
+        else bp.RobotModel(
+            name="n",
+            chain=ur.chain,
+            position_limits=ur.position_limits,
+            ik=NumericIK.for_chain(ur.chain, ur.position_limits),
+        )
+    )
     task = bp.Task(
         (
             bp.Move([0.5, 0.2, 0.3], [0.3, -0.4, 0.5], duration_s=1.5),
@@ -79,20 +92,21 @@ def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.Monke
         payload_kg=2.0,
     )
     rng = np.random.default_rng(3)
-    bases = np.column_stack([rng.uniform(-0.4, 0.4, (900, 2)), np.zeros(900), rng.uniform(-3, 3, 900)])
-    monkeypatch.setattr(evaluate, "thread_count", lambda: 1)
-    alone = evaluate.evaluate(robot, task, bases, chunk_size=128)
-    monkeypatch.setattr(evaluate, "thread_count", lambda: 2)
+    count = 900 if ik == "closed form" else 120
+    bases = np.column_stack([rng.uniform(-0.4, 0.4, (count, 2)), np.zeros(count), rng.uniform(-3, 3, count)])
+    monkeypatch.setattr(compiled, "thread_count", lambda: 1)
+    alone = evaluate.evaluate(robot, task, bases, chunk_size=count // 7)
     monkeypatch.setattr(compiled, "thread_count", lambda: 2)
-    spread: list[int] = []
+    inside: list[bool] = []
+    chunk = evaluate._Setup.chunk
 
-    def counted(fn: object, items: list[object]) -> object:
-        spread.append(len(items))
-        return compiled.map_on_threads(fn, items)  # type: ignore[arg-type]
+    def watched(self: evaluate._Setup, bases: np.ndarray) -> dict[str, np.ndarray]:
+        inside.append(compiled.spread(10**9, 1))  # would a kernel here go parallel?
+        return chunk(self, bases)
 
-    monkeypatch.setattr(evaluate, "map_on_threads", counted)
-    threaded = evaluate.evaluate(robot, task, bases, chunk_size=128)
-    assert spread == [8]  # 900 bases in chunks of 128
+    monkeypatch.setattr(evaluate._Setup, "chunk", watched)
+    threaded = evaluate.evaluate(robot, task, bases, chunk_size=count // 7)
+    assert len(inside) == 8 and not any(inside)  # 8 chunks, each on a worker, each serial inside
     assert alone.feasible.any() and not alone.feasible.all()
     for f in fields(alone):
         a, b = getattr(alone, f.name), getattr(threaded, f.name)

@@ -12,6 +12,7 @@ from test_dynamics import asymmetric_arm
 from baseplace import RobotModel, load_robot
 from baseplace.kernels.kinematics import forward_kinematics, geometric_jacobian
 from baseplace.kernels.reasons import Reason
+from baseplace.model.ik_numeric import NumericIK
 
 
 @pytest.mark.parametrize("convention", ["modified", "standard"])
@@ -135,9 +136,15 @@ def test_numeric_ik_finds_the_branch_of_the_pose_it_came_from() -> None:
     assert (codes[result.feasible] == np.nonzero(result.feasible)[1]).all()
 
 
+def test_a_chain_with_a_closed_form_gets_it_by_default() -> None:
+    ur = load_robot("ur5e")
+    assert type(RobotModel(name="again", chain=ur.chain).ik).__name__ == "RecognisedIK"
+
+
 def test_numeric_ik_of_a_ur_finds_the_closed_forms_solutions() -> None:
     ur = load_robot("ur5e")
-    numeric = RobotModel(name="numeric-ur", chain=ur.chain, position_limits=ur.position_limits)
+    ik = NumericIK.for_chain(ur.chain, ur.position_limits)  # not the closed form it would get
+    numeric = RobotModel(name="numeric-ur", chain=ur.chain, position_limits=ur.position_limits, ik=ik)
     assert len(set(numeric.ik.labels)) == 8  # shoulder, elbow and wrist signs
     rng = np.random.default_rng(11)
     targets = ur.forward_kinematics(rng.uniform(-2.5, 2.5, size=(30, 6))).tool
@@ -163,3 +170,31 @@ def test_jacobian_matches_finite_differences() -> None:
         np.testing.assert_allclose(jac[:3, i], (plus[:3, 3] - minus[:3, 3]) / (2 * eps), atol=1e-7)
         skew = (plus[:3, :3] - minus[:3, :3]) / (2 * eps) @ kin.tool[:3, :3].T
         np.testing.assert_allclose(jac[3:, i], [skew[2, 1], skew[0, 2], skew[1, 0]], atol=1e-7)
+
+
+def test_a_three_joint_arm_has_both_elbows() -> None:
+    """On an arm with no wrist the elbow is judged against the tool point, and both elbows of a
+    point are found (judged against joint 3's own origin, every solution read as elbow up)."""
+    from baseplace.kernels.dh import chain_from_dh
+
+    rows = [[0.0, 0.0, 0.5, 0.0], [0.0, np.pi / 2, 0.0, 0.0], [0.6, 0.0, 0.0, 0.0]]  # modified DH
+    chain = chain_from_dh(
+        rows,
+        convention="modified",
+        mass=[1.0, 1.0, 1.0],
+        com=np.zeros((3, 3)),
+        inertia=np.zeros((3, 3, 3)),
+        tool_translation=[0.5, 0.0, 0.0],
+    )
+    arm = RobotModel(name="3r", chain=chain)
+    assert arm.ik.labels == ("front-up", "front-down", "back-up", "back-down")
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-2.5, 2.5, size=(100, 3))
+    points = arm.forward_kinematics(q).tool_point
+    codes = arm.ik.branches.code(chain, q)
+    assert set(codes.tolist()) == {0, 1, 2, 3}
+    result = arm.inverse_kinematics(points)
+    assert result.feasible.all(axis=-1).mean() > 0.95  # every branch of (nearly) every point
+    reached = arm.forward_kinematics(result.q[result.feasible]).tool_point
+    expected = np.broadcast_to(points[:, None], result.q.shape)[result.feasible]
+    np.testing.assert_allclose(reached, expected, atol=1e-9)

@@ -81,8 +81,11 @@ def test_a_stopped_exhaustive_search_resumes_with_the_result_in_memory(tmp_path:
         study.run_method(PROBLEM, "grid", criterion, progress=stop_after_the_first_step, store=tmp_path / "s")
     done = np.load(tmp_path / "s" / "done.npy")
     assert done.tolist() == [True, False]  # two steps: the first one is on disk
-    resumed = study.run_method(PROBLEM, "grid", criterion, store=tmp_path / "s").result
-    whole = study.run_method(PROBLEM, "grid", criterion).result
+    resumed_run = study.run_method(PROBLEM, "grid", criterion, store=tmp_path / "s")
+    whole_run = study.run_method(PROBLEM, "grid", criterion)
+    resumed, whole = resumed_run.result, whole_run.result
+    np.testing.assert_array_equal(resumed.history, whole.history)
+    np.testing.assert_array_equal(resumed_run.best_path, whole_run.best_path)
     np.testing.assert_array_equal(resumed.best_indices, whole.best_indices)
     assert resumed.best_cost == whole.best_cost and np.isfinite(whole.best_cost)
     assert resumed.evaluations == whole.evaluations == PROBLEM.space.size

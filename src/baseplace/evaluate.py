@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .kernels.chain import Chain, FloatArray
-from .kernels.compiled import map_on_threads, thread_count
+from .kernels.compiled import map_on_threads
 from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
@@ -280,10 +280,7 @@ class _Setup:
             raise ValueError(f"bases: expected shape (N, 3) or (N, 4), got {base_arr.shape}")
         step = max(chunk_bases(self.robot, self.task) if chunk_size is None else chunk_size, 1)
         chunks = [base_arr[i : i + step] for i in range(0, max(len(base_arr), 1), step)]
-        if len(chunks) > 1 and thread_count() > 1:  # a chunk per thread, each on serial kernels
-            parts = map_on_threads(lambda c: self.chunk(c, parallel=False), chunks)
-        else:
-            parts = [self.chunk(c) for c in chunks]
+        parts = map_on_threads(self.chunk, chunks)  # a chunk per thread, each on serial kernels
         fields = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
         return Evaluation(
             bases=base_arr,
@@ -294,9 +291,8 @@ class _Setup:
             **fields,
         )
 
-    def chunk(self, bases: FloatArray, parallel: bool | None = None) -> dict[str, np.ndarray]:
-        """Every :class:`Evaluation` array for one chunk of bases (N, d); ``parallel`` as for
-        :func:`~baseplace.kernels.move.move_criteria_of_paths`."""
+    def chunk(self, bases: FloatArray) -> dict[str, np.ndarray]:
+        """Every :class:`Evaluation` array for one chunk of bases (N, d)."""
         robot, task = self.robot, self.task
         n_bases = len(bases)
         q_ends, reason, range_joint = self._ik(bases)  # (N, 2M, k, n), (N, k), (N, k)
@@ -316,7 +312,7 @@ class _Setup:
         else:
             source = np.arange(n_bases)
         computed = np.flatnonzero(source == np.arange(n_bases))
-        criteria = self._move_criteria(q_start[computed], q_goal[computed], parallel)
+        criteria = self._move_criteria(q_start[computed], q_goal[computed])
         at = np.searchsorted(computed, source)
         move_work, joint_energy, absolute, peak = (c[at] for c in criteria)
         ej = list(self.energy_joints)
@@ -377,18 +373,18 @@ class _Setup:
         return out
 
     def _move_criteria(
-        self, q_start: FloatArray, q_goal: FloatArray, parallel: bool | None
+        self, q_start: FloatArray, q_goal: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Per-move signed work (N, M, k, n), and over the cycle the per-joint energy, absolute
         work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n); NaN for a
         configuration with no IK solution at some point, whose dynamics are skipped."""
         solved = np.isfinite(q_start).all(axis=(1, 3)) & np.isfinite(q_goal).all(axis=(1, 3))  # (N, k)
         if solved.all():
-            return self._solved_criteria(q_start, q_goal, parallel)
+            return self._solved_criteria(q_start, q_goal)
         base, config = np.nonzero(solved)
         # the solved (base, configuration) pairs as bases of one configuration each: (V, M, 1, n)
         parts = self._solved_criteria(
-            q_start[base, :, config][:, :, None], q_goal[base, :, config][:, :, None], parallel
+            q_start[base, :, config][:, :, None], q_goal[base, :, config][:, :, None]
         )
         n_bases, n_moves, k, n = q_start.shape
         move_work = np.full((n_bases, n_moves, k, n), np.nan)
@@ -401,7 +397,7 @@ class _Setup:
         return move_work, per_cycle[0], per_cycle[1], per_cycle[2]
 
     def _solved_criteria(
-        self, q_start: FloatArray, q_goal: FloatArray, parallel: bool | None
+        self, q_start: FloatArray, q_goal: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """:meth:`_move_criteria` of configurations that all have their joint ends."""
         task, rule = self.task, self.rule
@@ -421,7 +417,6 @@ class _Setup:
                 move.duration_s,
                 times,
                 rule,
-                parallel,
             )  # (N, k, P, n) each
             crit = over_the_move(*pieces, np.diff(cuts))
             move_work[:, m] = crit.signed_work_j

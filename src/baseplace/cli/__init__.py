@@ -234,9 +234,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     from . import commands  # the numerical stack loads only for a real command
 
-    warnings.showwarning = _warn
     try:
-        return commands.run(args)
+        with warnings.catch_warnings():  # restores the caller's warning display afterwards
+            warnings.showwarning = _warn
+            return commands.run(args)
     except (TaskFileError, InputError, UsageError) as exc:
         if args.debug:
             raise

@@ -10,6 +10,8 @@ for both (a "parallel" kernel that never starts a thread, or a serial one that w
 
 from __future__ import annotations
 
+import os
+import threading
 import types
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -52,19 +54,39 @@ def thread_count() -> int:
 
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
+_WORKER = threading.local()  # .busy: this thread is one of map_on_threads' workers
+os.register_at_fork(after_in_child=_POOLS.clear)  # a forked child has none of the threads
+
+
+def spread(work: int, threshold: int) -> bool:
+    """Whether a batch of ``work`` items should run on the parallel copy of a kernel: when it is
+    at least ``threshold`` and this thread is not already one of :func:`map_on_threads`' workers
+    (whose batches run side by side, each on one thread)."""
+    return work >= threshold and not getattr(_WORKER, "busy", False)
+
+
+def _as_worker(fn: Callable[[T], R]) -> Callable[[T], R]:
+    def run(item: T) -> R:
+        _WORKER.busy = True
+        return fn(item)
+
+    return run
 
 
 def map_on_threads(fn: Callable[[T], R], items: Sequence[T]) -> list[R]:
     """``[fn(item) for item in items]``, run on :func:`thread_count` Python threads.
 
-    For batches that each go through numpy and serial (``nogil``) kernels: a whole batch per
+    For batches that each go through numpy and compiled (``nogil``) kernels: a whole batch per
     thread keeps both cores busy through the numpy steps too, where numba's ``prange`` inside one
-    batch would leave them serial (two threads: 1.8x one, against 1.4x with ``prange``). The
-    results come in the order of ``items``, each computed exactly as on one thread.
+    batch leaves them serial. Inside a worker every kernel runs its serial copy (:func:`spread`).
+    The results come in the order of ``items``, each computed exactly as on one thread.
     """
     threads = thread_count()
     if threads < 2 or len(items) < 2:
         return [fn(item) for item in items]
-    if threads not in _POOLS:
-        _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="baseplace")
-    return list(_POOLS[threads].map(fn, items))
+    with _POOLS_LOCK:
+        if threads not in _POOLS:
+            _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="baseplace")
+        pool = _POOLS[threads]
+    return list(pool.map(_as_worker(fn), items))

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .chain import PRISMATIC, Chain, FloatArray
-from .compiled import serial_and_parallel
+from .compiled import serial_and_parallel, spread
 
 _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
@@ -218,7 +218,7 @@ def inverse_dynamics(chain: Chain, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) 
     # views, not copies, when the inputs are already contiguous float arrays
     flat = [np.ascontiguousarray(a.reshape(-1, n)) for a in (q_arr, qd_arr, qdd_arr)]
     *model, armature = rnea_arrays(chain)
-    kernel = _rnea_parallel if len(flat[0]) >= PARALLEL_SAMPLES else _rnea_serial
+    kernel = _rnea_parallel if spread(len(flat[0]), PARALLEL_SAMPLES) else _rnea_serial
     tau = kernel(flat[0], flat[1], flat[2], *model)
     if np.any(armature):
         add_armature(tau, flat[2], armature)

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .chain import PRISMATIC, Chain, FloatArray
-from .compiled import serial_and_parallel
+from .compiled import serial_and_parallel, spread
 
 #: Error norm [m and rad] under which a start has converged.
 TOLERANCE = 1e-10
@@ -194,6 +194,8 @@ def refine(
     the error ends below :data:`TOLERANCE`."""
     offset, place_r, place_p, prismatic, tool_r, tool_p = arrays
     n = q.shape[0]
+    for k in range(n):  # a start outside the limits is moved inside first
+        q[k] = min(max(q[k], low[k]), high[k])
     rot, pos, jac, err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
     new_rot, new_pos, new_jac, new_err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
     step, trial, axes = np.empty(n), np.empty(n), np.empty((n, 6))
@@ -320,7 +322,9 @@ def solve_from_starts(
     )
     q = np.empty(starts.shape)
     converged = np.empty(starts.shape[:2], dtype=np.bool_)
-    kernel = _refine_parallel if starts.shape[0] * starts.shape[1] >= PARALLEL_STARTS else _refine_serial
+    kernel = (
+        _refine_parallel if spread(starts.shape[0] * starts.shape[1], PARALLEL_STARTS) else _refine_serial
+    )
     kernel(
         targets_r,
         targets_p,

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .chain import Chain, FloatArray
-from .compiled import serial_and_parallel
+from .compiled import serial_and_parallel, spread
 from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block
 from .quadrature import ChebyshevRule, RuleArrays, element_criteria
 from .trajectories import along_path, normalised_path
@@ -87,7 +87,6 @@ def move_criteria_of_paths(
     duration_s: float,
     piece_nodes: FloatArray,
     rule: ChebyshevRule,
-    parallel: bool | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Signed work, absolute work and peak torque on each piece of a move, for many joint ends.
 
@@ -102,10 +101,6 @@ def move_criteria_of_paths(
     piece_nodes : ndarray, shape (P, K)
         Sample times [s] of each smooth piece (Chebyshev–Lobatto nodes of ``rule``).
     rule : ChebyshevRule
-    parallel : bool, optional
-        Spread the batch over numba's threads; by default for a batch of at least
-        :data:`~baseplace.kernels.dynamics.PARALLEL_SAMPLES` samples. A caller that runs batches on
-        threads of its own passes False.
 
     Returns
     -------
@@ -123,8 +118,7 @@ def move_criteria_of_paths(
         np.broadcast_to(np.asarray(q_goal, dtype=float), start.shape).reshape(-1, n)
     )
     out = tuple(np.empty((flat_start.shape[0], n_pieces, n)) for _ in range(3))
-    if parallel is None:
-        parallel = flat_start.shape[0] * s.size >= PARALLEL_SAMPLES
+    parallel = spread(flat_start.shape[0] * s.size, PARALLEL_SAMPLES)
     kernel = cast(Callable[..., None], _fused_parallel if parallel else _fused_serial)
     kernel(
         flat_start,

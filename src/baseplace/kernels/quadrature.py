@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from .chain import FloatArray
-from .compiled import serial_and_parallel
+from .compiled import serial_and_parallel, spread
 
 FINE_POINTS = 129  # uniform points per piece where peaks and sign changes are looked for (peak error < 1e-5)
 #: Rows below which the compiled kernels run on one thread: waking threads costs more than it saves.
@@ -287,7 +287,7 @@ def move_criteria(
     flat_qd = np.ascontiguousarray(np.asarray(qd, dtype=float).reshape(flat_tau.shape))
     out = tuple(np.empty((flat_tau.shape[0], n_pieces, n_joints)) for _ in range(3))
     rows = flat_tau.shape[0] * n_pieces * n_joints
-    kernel = _move_criteria_parallel if rows >= PARALLEL_ROWS else _move_criteria_serial
+    kernel = _move_criteria_parallel if spread(rows, PARALLEL_ROWS) else _move_criteria_serial
     kernel(flat_tau, flat_qd, rule.arrays, *out)
     signed, absolute, peak = (a.reshape(*batch, n_pieces, n_joints) for a in out)
     return signed, absolute, peak

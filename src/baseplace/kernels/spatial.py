@@ -64,7 +64,8 @@ def wrap_angle(angle: ArrayLike) -> FloatArray:
     a = np.asarray(angle, dtype=float)
     # whole turns off by rounding: 4x faster than numpy's floating-point remainder
     wrapped = a - (2 * np.pi) * np.round(a / (2 * np.pi))
-    return np.where(wrapped >= np.pi, wrapped - 2 * np.pi, wrapped)
+    wrapped = np.where(wrapped >= np.pi, wrapped - 2 * np.pi, wrapped)
+    return np.where(wrapped < -np.pi, wrapped + 2 * np.pi, wrapped)  # rounding's last bit
 
 
 def in_base_frames(targets: FloatArray, bases: FloatArray) -> FloatArray:

@@ -14,7 +14,7 @@ the geometry has them:
 * wrist ``noflip`` / ``flip``, for six or more joints: the sign of ``(z4 x z6) . z5``.
 
 Here ``z_i`` and ``o_i`` are joint ``i``'s axis and origin in the base frame and ``w`` is joint 5's
-origin (joint 3's for shorter arms); for the elbow of an arm whose joint 4 is parallel to joints 2
+origin (the tool point on shorter arms); for the elbow of an arm whose joint 4 is parallel to joints 2
 and 3 (a UR), ``w`` is joint 4's origin, the end of the planar arm. The signs follow each robot's
 own axis directions, so a label means the same branch at every base of one robot, and the
 configuration choice can keep one branch for a whole cycle. The closed forms' labels follow the
@@ -39,14 +39,12 @@ from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
 from ..kernels.ik_levenberg import solve_from_starts
 from ..kernels.kinematics import forward_kinematics
 from ..kernels.reasons import Reason
-from ..kernels.spatial import homogeneous
+from ..kernels.spatial import homogeneous, wrap_angle
+from .ik_closed import TOOL_DOWN
 
 #: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
 #: (within a turn) either side of its middle (or of 0 when the range holds 0).
 SELF_MOTION_SAMPLES = (0.0, -0.25, 0.25, -0.5, 0.5)
-#: Tool orientation given to a point target on an arm of six or more joints (the tool's z axis
-#: pointing down), as the built-ins' closed forms do.
-TOOL_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
 _PARALLEL = 1e-6  # |z_a x z_b| below this: the axes are parallel
 _CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
 
@@ -103,10 +101,11 @@ class Branches:
     def code(self, chain: Chain, q: FloatArray) -> NDArray[np.int64]:
         """Index into :attr:`names` of the branch of each solution q (..., n)."""
         j = self.joints
-        frames = np.take(forward_kinematics(chain, q).frames, list(j), axis=-3)  # (..., len(j), 4, 4)
+        kinematics = forward_kinematics(chain, q)
+        frames = np.take(kinematics.frames, list(j), axis=-3)  # (..., len(j), 4, 4)
         z = frames[..., :3, 2]
         o = frames[..., :3, 3]
-        wrist = o[..., 4, :] if len(j) >= 5 else o[..., min(2, len(j) - 1), :]
+        wrist = o[..., 4, :] if len(j) >= 5 else kinematics.tool[..., :3, 3]
         code = np.zeros(q.shape[:-1], dtype=np.int64)
         if self.shoulder:
             ahead = np.einsum("...i,...i", wrist - o[..., 0, :], np.cross(z[..., 0, :], z[..., 1, :]))
@@ -174,14 +173,16 @@ class NumericIK:
         limits = np.array(limits, dtype=float)
         free: int | None = None
         values: tuple[float, ...] = ()
-        if n == 7:
+        if n == 7 and chain.joint_type[2] == REVOLUTE:
             free = 2
             low, high = limits[free]
             span = (max(low, -np.pi), min(high, np.pi))
             middle = 0.0 if span[0] <= 0.0 <= span[1] else 0.5 * (span[0] + span[1])
             half = 0.5 * (span[1] - span[0])
             # the middle first, then outwards: each held angle continues from its neighbour
-            held = dict.fromkeys(float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
+            # (an unlimited joint: -180 and +180 deg are one angle, kept once)
+            angles = (float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
+            held = dict.fromkeys(float(wrap_angle(a)) if np.isinf(low) else a for a in angles)
             values = (*held, float("nan"))  # and the joint free, for a pose no held angle reaches
         joints = tuple(j for j in range(n) if j != free)
         return cls(limits, Branches.of(chain, joints), free, values, **options)
@@ -200,8 +201,12 @@ class NumericIK:
         if self.free_joint is None:
             return names
         joint = f"j{self.free_joint + 1}"
+        digits = 0
+        while len({f"{np.degrees(v):.{digits}f}" for v in self.free_values}) < len(self.free_values):
+            digits += 1  # a narrow range: as many decimals as tell the angles apart
         held = [
-            f"{joint} free" if np.isnan(v) else f"{joint}={np.degrees(v):+.0f}deg" for v in self.free_values
+            f"{joint} free" if np.isnan(v) else f"{joint}={np.degrees(v):+.{digits}f}deg"
+            for v in self.free_values
         ]
         return tuple(f"{h} {b}" if b != "any" else h for h in held for b in names)
 
@@ -218,12 +223,14 @@ class NumericIK:
         return out
 
     def _starts(self, chain: Chain, count: int, limits: FloatArray, salt: int) -> FloatArray:
-        """Seeded starts (count, n) inside ``limits`` (an unlimited joint within a turn, or 1 m),
+        """Seeded starts (count, n) inside ``limits`` (an unlimited joint within a turn, or 2 m),
         the same for every target."""
         rng = np.random.default_rng([self.seed, salt])
         reach = np.where(chain.joint_type == PRISMATIC, 1.0, np.pi)
-        low = np.where(np.isfinite(limits[:, 0]), limits[:, 0], -reach)
-        high = np.where(np.isfinite(limits[:, 1]), limits[:, 1], reach)
+        given_low, given_high = np.isfinite(limits[:, 0]), np.isfinite(limits[:, 1])
+        # a missing bound: a turn (or 2 m) from the other, or +-half of that from 0 with neither
+        low = np.where(given_low, limits[:, 0], np.where(given_high, limits[:, 1] - 2 * reach, -reach))
+        high = np.where(given_high, limits[:, 1], low + 2 * reach)
         return rng.uniform(low, high, size=(count, len(low)))
 
     def solve(
@@ -233,7 +240,8 @@ class NumericIK:
         batch = targets.shape[:-2] if pose else targets.shape[:-1]
         flat = targets.reshape(-1, 4, 4) if pose else targets.reshape(-1, 3)
         if not pose and chain.n_joints >= 6:
-            flat = homogeneous(np.broadcast_to(TOOL_DOWN, (len(flat), 3, 3)), flat)
+            # a point gets the tool pointing down, as on the built-ins' closed forms
+            flat = homogeneous(np.broadcast_to(np.array(TOOL_DOWN), (len(flat), 3, 3)), flat)
         names = self.branches.names
         sets = self._held_limits()
         k, n = len(sets) * len(names), chain.n_joints

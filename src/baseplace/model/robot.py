@@ -14,6 +14,7 @@ from ..kernels.kinematics import Kinematics, forward_kinematics
 from ..kernels.reasons import Reason
 from .ik import IKSolver, fit_position_limits, is_pose
 from .ik_numeric import NumericIK
+from .ik_recognise import recognise_closed_form
 
 
 @dataclass(frozen=True)
@@ -61,8 +62,9 @@ class RobotModel:
     critic_joint : int
         Zero-based joint whose peak torque enters PACS-T by default.
     ik : IKSolver
-        Inverse-kinematics solver; by default :class:`~baseplace.model.ik_numeric.NumericIK`
-        inside ``position_limits``.
+        Inverse-kinematics solver; by default the built-ins' closed form when the chain's
+        geometry has one (:func:`~baseplace.model.ik_recognise.recognise_closed_form`), else
+        :class:`~baseplace.model.ik_numeric.NumericIK` inside ``position_limits``.
     source : str
         Where the parameters come from.
     """
@@ -75,7 +77,7 @@ class RobotModel:
     torque_limits: FloatArray = field(default_factory=lambda: np.zeros(0))
     energy_joints: tuple[int, ...] = ()
     critic_joint: int = 1
-    ik: IKSolver = cast(IKSolver, None)  # None: numeric IK within position_limits
+    ik: IKSolver = cast(IKSolver, None)  # None: found from the chain (see __post_init__)
     source: str = ""
 
     def __post_init__(self) -> None:
@@ -104,8 +106,11 @@ class RobotModel:
                 raise ValueError(f"{self.name}: joint index {j} outside 0..{n - 1}")
         if np.any(self.position_limits[:, 0] > self.position_limits[:, 1]):
             raise ValueError(f"{self.name}: a position limit has low > high")
-        if self.ik is None:
-            object.__setattr__(self, "ik", NumericIK.for_chain(self.chain, self.position_limits))
+        if self.ik is None:  # the built-ins' closed form if the geometry has one, else numeric
+            solver = recognise_closed_form(self.chain) or NumericIK.for_chain(
+                self.chain, self.position_limits
+            )
+            object.__setattr__(self, "ik", solver)
 
     @property
     def n_joints(self) -> int:

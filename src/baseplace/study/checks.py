@@ -23,8 +23,9 @@ def check_reachable(problem: PlacementProblem, criterion: Criterion | None = Non
     """Raise :class:`InputError` if no base of the search space (or of a sample of it) can do
     the task, saying why the bases fail.
 
-    The bases are tried a few at a time, the human base first, and the check stops at the first
-    feasible one: on a space a robot mostly reaches it costs one small evaluation.
+    The bases are tried a few at a time, the grid point nearest the human base first, and the
+    check stops at the first feasible one: on a space a robot mostly reaches it costs one small
+    evaluation.
     """
     space = problem.space
     if space.size <= REACH_SAMPLE:
@@ -33,7 +34,8 @@ def check_reachable(problem: PlacementProblem, criterion: Criterion | None = Non
     else:
         bases = sample_bases(space, REACH_SAMPLE)
         what = f"{len(bases)} bases spread over the search space ({space.size:,} in all)"
-    bases = np.vstack([problem.human_base()[None], bases])
+    near_human = space.bases(space.nearest_indices(problem.human_base()))
+    bases = np.vstack([near_human[None], bases])  # the grid point nearest the human base first
     reasons = []
     step = REACH_STEP
     for start in range(0, len(bases), step):

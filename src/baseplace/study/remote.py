@@ -204,6 +204,8 @@ def connect(address: str | None) -> Iterator[Remote | None]:
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # one core per worker process: its evaluator takes no threads of its own
+                    env={"NUMBA_NUM_THREADS": "1"},
                 )
             )
             client = stack.enter_context(Client(cluster))

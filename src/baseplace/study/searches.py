@@ -119,7 +119,7 @@ def run_method(
         progress(intermediate.iterations, total, f"{intermediate.evaluations} evaluations, {note}")
 
     if info.exhaustive and store is not None:
-        result = _stored_sweep(problem, criterion, store, seed, progress, remote)
+        result = _stored_sweep(problem, criterion, store, seed, progress, remote, path)
     else:
         if info.exhaustive and remote is not None:
             objective = remote.grid_objective(problem, criterion)
@@ -148,14 +148,16 @@ def _stored_sweep(
     seed: int | None,
     progress: Progress,
     remote: Remote | None,
+    path: list[FloatArray],
 ) -> SearchResult:
     """The exhaustive search, its cost streamed into ``store`` step by step (a stopped run
-    resumes there): the same optimum and cost map as the search in memory, ties to the first
-    base in C order."""
+    resumes there): the same optimum, cost map, history and best-so-far ``path`` (appended to)
+    as the search in memory, ties to the first base in C order."""
     started = time.perf_counter()
     space: SearchSpace = problem.space
     step = sweep_chunk(problem.robot, problem.task)
-    disk = SweepStore(store, problem, criterion, ("auto",), step, COST, criterion.label)
+    content = f"cost of {criterion.kind}, gamma {criterion.gamma!r}"
+    disk = SweepStore(store, problem, criterion, ("auto",), step, COST, content)
     if remote is not None:
         objective = remote.grid_objective(problem, criterion)
     else:
@@ -171,7 +173,13 @@ def _stored_sweep(
             )
             calls += 1
             disk.finish(start, stop)
-        history.append(float(np.min(cost[:stop])))
+        best = int(np.argmin(cost[:stop]))
+        history.append(float(cost[best]))
+        path.append(
+            space.bases(space.unravel(np.int64(best)))
+            if np.isfinite(cost[best])
+            else np.full(space.dims, np.nan)
+        )
         progress(len(history), -(-space.size // step), f"{stop} evaluations, best {history[-1]:.6g}")
     flat = int(np.argmin(cost))
     found = bool(np.isfinite(cost[flat]))

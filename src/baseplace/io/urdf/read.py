@@ -8,14 +8,12 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...kernels.chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from ...kernels.spatial import homogeneous, rot_x
-from ...model.ik import IKSolver
-from ...model.ik_recognise import recognise_closed_form
 from ...model.robot import RobotModel
 from .elements import ElementReader, Inertial, Joint, RobotFileError
 
@@ -193,8 +191,6 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
         velocity_limits=np.array(velocity, dtype=float),
         torque_limits=np.array(effort, dtype=float),
         critic_joint=1 if len(names) > 1 else 0,
-        # the built-ins' closed form when the geometry has one, else (None) numeric IK
-        ik=cast(IKSolver, recognise_closed_form(chain)),
         source=f"URDF {reader.source}",
     )
 

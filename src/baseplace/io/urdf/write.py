@@ -88,11 +88,11 @@ def urdf_from_model(model: RobotModel) -> str:
         ET.SubElement(joint, "child", link=link_names[i + 1])
         ET.SubElement(joint, "axis", xyz="0.0 0.0 1.0")
         limit: dict[str, str] = {}
-        if kind != "continuous":  # a missing bound reads as 0 (the URDF default): write inf
-            limit["lower"] = _text(low) if np.isfinite(low) else "-inf"
+        if kind != "continuous":  # a bound not written reads as 0 (the URDF default)
+            limit["lower"] = _text(low) if np.isfinite(low) else "-inf"  # baseplace reads these back
             limit["upper"] = _text(high) if np.isfinite(high) else "inf"
         rated = {"effort": model.torque_limits[i], "velocity": model.velocity_limits[i]}
-        # URDF parsers reject "inf"; 0 is the usual placeholder for "not given"
+        # some URDF parsers reject "inf" for a rating; 0 is the usual placeholder for "not given"
         limit.update({key: _text(v if np.isfinite(v) else 0.0) for key, v in rated.items()})
         if kind != "continuous" or np.any(np.isfinite(list(rated.values()))):
             ET.SubElement(joint, "limit", attrib=limit)
