@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .chain import FloatArray
 from .ik_spherical import elbow_is_up
-from .spatial import homogeneous, rot_x, rot_z, wrap_angle
+from .spatial import homogeneous, rigid_inverse, rot_x, rot_z, wrap_angle
 
 # Slack on the elbow's |cos q3| <= 1. Generous on purpose: near a wrist singularity joint 6 is
 # ill-conditioned, so a target at full stretch can land a little outside; the solver polishes such
@@ -43,11 +43,6 @@ def _dh(theta: FloatArray, d: float, a: float, alpha: float) -> FloatArray:
     rz = rot_z(theta)
     offset = np.stack([a * np.cos(theta), a * np.sin(theta), np.full_like(theta, d)], axis=-1)
     return homogeneous(rz @ rot_x(alpha), offset)
-
-
-def _inverse(t: FloatArray) -> FloatArray:
-    r_t = np.swapaxes(t[..., :3, :3], -1, -2)
-    return homogeneous(r_t, -np.einsum("...ij,...j->...i", r_t, t[..., :3, 3]))
 
 
 def _singular_wrist_6(
@@ -126,7 +121,7 @@ def ur_ik(
                 np.arctan2(-sigma * ny, sigma * nx),
             )
             t46 = _dh(x5, d5, 0.0, -np.pi / 2) @ _dh(x6, d6, 0.0, 0.0)
-            planar = _inverse(t01) @ t @ _inverse(t46)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) ...
+            planar = rigid_inverse(t01) @ t @ rigid_inverse(t46)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) ...
             px, py = planar[..., 0, 3], planar[..., 1, 3]
             c3 = (px**2 + py**2 - a2**2 - a3**2) / (2 * a2 * a3)
             elbow_ok = shoulder_ok & (np.abs(c3) <= 1 + _TOL)

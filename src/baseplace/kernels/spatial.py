@@ -59,6 +59,13 @@ def homogeneous(rotation: ArrayLike, translation: ArrayLike) -> FloatArray:
     return out
 
 
+def rigid_inverse(transform: ArrayLike) -> FloatArray:
+    """Inverse of rigid transforms (..., 4, 4): ``[R^T, -R^T p]``."""
+    t = np.asarray(transform, dtype=float)
+    r_t = np.swapaxes(t[..., :3, :3], -1, -2)
+    return homogeneous(r_t, -np.einsum("...ij,...j->...i", r_t, t[..., :3, 3]))
+
+
 def wrap_angle(angle: ArrayLike) -> FloatArray:
     """Wrap angles into [-pi, pi)."""
     a = np.asarray(angle, dtype=float)

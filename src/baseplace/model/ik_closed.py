@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kernels.chain import Chain, FloatArray
-from ..kernels.ik_numeric import damped_least_squares
+from ..kernels.ik_levenberg import solve_from_starts
 from ..kernels.ik_spherical import LABELS_8, puma_ik
 from ..kernels.ik_ur import ur_ik
 from ..kernels.kinematics import forward_kinematics
@@ -55,12 +55,13 @@ def finish(
 ) -> tuple[FloatArray, NDArray[np.int64]]:
     """Solutions ``q`` (user coordinates, shape (..., k, n), changed in place) and reason codes,
     after polishing ``delicate`` ones (near a singularity, where the closed form loses digits) by
-    damped least squares on ``chain``; ``flange`` (..., 4, 4) is the last body's target pose."""
+    a few Levenberg–Marquardt steps on ``chain``; ``flange`` (..., 4, 4) is the last body's target pose."""
     check = ok & delicate
     if np.any(check):
         tool = homogeneous(chain.tool_rotation, chain.tool_translation)
         target = np.broadcast_to((flange @ tool)[..., None, :, :], (*q.shape[:-1], 4, 4))[check]
-        polished, _ = damped_least_squares(chain, target, q[check], damping=1e-5, max_iterations=8)
+        free = np.tile([-np.inf, np.inf], (chain.n_joints, 1))  # the limits are applied later
+        polished = solve_from_starts(chain, target, q[check][:, None], free, max_iterations=8)[0][:, 0]
         error = np.abs(forward_kinematics(chain, polished).tool - target).max(axis=(-1, -2))
         q[check] = polished
         ok = ok.copy()

@@ -44,7 +44,7 @@ from ..kernels.chain import REVOLUTE, Chain, FloatArray
 from ..kernels.ik_geometry import fit_standard_dh, joint_lines, standard_dh
 from ..kernels.ik_spherical import LABELS_8
 from ..kernels.kinematics import forward_kinematics
-from ..kernels.spatial import homogeneous, wrap_angle
+from ..kernels.spatial import homogeneous, rigid_inverse, wrap_angle
 from .ik_closed import (
     TOOL_DOWN,
     URIK,
@@ -151,8 +151,8 @@ class RecognisedIK(ClosedFormPoses):
     inverse_flange: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "inverse_base", _rigid_inverse(self.base))
-        object.__setattr__(self, "inverse_flange", _rigid_inverse(self.flange))
+        object.__setattr__(self, "inverse_base", rigid_inverse(self.base))
+        object.__setattr__(self, "inverse_flange", rigid_inverse(self.flange))
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
@@ -166,11 +166,6 @@ class RecognisedIK(ClosedFormPoses):
         # theta = sign * (x - zero) and q = theta - joint_offset, in one pass over the solutions
         q = wrap_angle(x * self.sign - (self.sign * self.zero + chain.joint_offset))
         return finish(chain, flange, q, ok, delicate)
-
-
-def _rigid_inverse(t: FloatArray) -> FloatArray:
-    r = t[:3, :3].T
-    return homogeneous(r, -r @ t[:3, 3])
 
 
 def _placements(chain: Chain) -> FloatArray:
@@ -246,7 +241,7 @@ def _match(
         return None
     alpha = np.array(geometry.alpha)
     # the last body in DH frame 6 of the ideal model, at the configuration the lines were read at
-    flange = _rigid_inverse(fit.base @ standard_dh(fit.theta, d, a, alpha)) @ last_body
+    flange = rigid_inverse(fit.base @ standard_dh(fit.theta, d, a, alpha)) @ last_body
     # verify on the ideal model, which is what the closed form solves exactly
     theta = np.random.default_rng(0).uniform(-np.pi, np.pi, (N_VERIFY, 6))
     expected = forward_kinematics(chain, theta - chain.joint_offset).frames[:, -1]
