@@ -147,6 +147,24 @@ def test_read_ahead_keeps_the_exhaustive_search_unchanged(coarse: Path) -> None:
     assert len(calls) <= -(-tf.space.size // 50) + 1
 
 
+def test_read_ahead_from_a_resumed_step_reads_ahead_from_there(coarse: Path) -> None:
+    tf = load_task_file(coarse)
+    inner = make_objective(tf.robot, tf.task, tf.criterion)
+    calls: list[int] = []
+
+    def counted(bases: np.ndarray) -> np.ndarray:
+        calls.append(len(bases))
+        return inner(bases)
+
+    start = 48  # the steps before it are on disk: the search asks from here on
+    ahead = ReadAhead(counted, tf.space, block=50, start=start)
+    every = tf.space.bases(tf.space.unravel(np.arange(tf.space.size)))
+    got = np.concatenate([ahead(every[i : i + 16]) for i in range(start, tf.space.size, 16)])
+    np.testing.assert_array_equal(got, inner(every[start:]))
+    assert sum(calls) == tf.space.size - start  # every base asked for once, none before start
+    assert len(calls) <= -(-(tf.space.size - start) // 50) + 1
+
+
 def test_unreachable_scheduler_is_a_one_line_error(coarse: Path) -> None:
     t0 = time.perf_counter()
     command = ["solve", str(coarse), "--method", "grid", "--dask", UNREACHABLE]

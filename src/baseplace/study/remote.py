@@ -92,13 +92,14 @@ class Remote:
         return run
 
     def grid_objective(
-        self, problem: PlacementProblem, criterion: Criterion
+        self, problem: PlacementProblem, criterion: Criterion, start: int = 0
     ) -> Callable[[FloatArray], FloatArray]:
-        """The exhaustive search's objective on the cluster (see :class:`ReadAhead`)."""
+        """The exhaustive search's objective on the cluster (see :class:`ReadAhead`), for a search
+        that asks for the bases from flat index ``start`` on (a resumed one)."""
         robot, task = problem.robot, problem.task
         size = self.task_size(robot, task)
         objective = dask_objective(robot, task, criterion, client=self.client, chunk_size=size)
-        return ReadAhead(objective, problem.space, self.block(robot, task))
+        return ReadAhead(objective, problem.space, self.block(robot, task), start)
 
 
 def local_evaluator() -> Evaluator:
@@ -120,14 +121,16 @@ class ReadAhead:
     ones is passed straight to ``objective``.
     """
 
-    def __init__(self, objective: Callable[[FloatArray], FloatArray], space: SearchSpace, block: int):
+    def __init__(
+        self, objective: Callable[[FloatArray], FloatArray], space: SearchSpace, block: int, start: int = 0
+    ):
         if block < 1:
             raise ValueError("block must be at least 1")
         self.objective, self.space, self.block = objective, space, block
-        self._start = 0  # flat index of the first base held
+        self._start = start  # flat index of the first base held
         self._bases: FloatArray = np.zeros((0, space.dims))
         self._costs: FloatArray = np.zeros(0)
-        self._next = 0  # flat index of the base the search should ask for next
+        self._next = start  # flat index of the base the search should ask for next
 
     def __call__(self, bases: FloatArray) -> FloatArray:
         arr = np.asarray(bases, dtype=float)

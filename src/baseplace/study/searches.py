@@ -158,8 +158,9 @@ def _stored_sweep(
     step = sweep_chunk(problem.robot, problem.task)
     content = f"cost of {criterion.kind}, gamma {criterion.gamma!r}"
     disk = SweepStore(store, problem, criterion, ("auto",), step, COST, content)
-    if remote is not None:
-        objective = remote.grid_objective(problem, criterion)
+    if remote is not None:  # reading ahead from the first step not on disk yet
+        resume = int(np.argmin(disk.done)) if not disk.done.all() else len(disk.done)
+        objective = remote.grid_objective(problem, criterion, resume * step)
     else:
         objective = make_objective(problem.robot, problem.task, criterion)
     cost = disk.arrays["cost"][0]
