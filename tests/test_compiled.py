@@ -9,6 +9,7 @@ and fused kernels ran on one thread after the first run.
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from dataclasses import fields
@@ -112,3 +113,22 @@ def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.Monke
         a, b = getattr(alone, f.name), getattr(threaded, f.name)
         if isinstance(a, np.ndarray):
             np.testing.assert_array_equal(a, b, err_msg=f.name)
+
+
+def test_a_forked_child_starts_its_own_threads() -> None:
+    if not hasattr(os, "fork"):
+        pytest.fail("this test needs os.fork (POSIX)")
+    compiled.thread_count()
+    import unittest.mock
+
+    with unittest.mock.patch.object(compiled, "thread_count", lambda: 2):
+        assert compiled.map_on_threads(lambda x: x + 1, [1, 2, 3]) == [2, 3, 4]  # the parent's pool
+        pid = os.fork()
+        if pid == 0:  # the child: the parent's pool threads do not exist here
+            signal.alarm(30)  # a pool of the parent's dead threads would hang: end the child then
+            try:
+                ok = compiled.map_on_threads(lambda x: x * 2, [1, 2, 3]) == [2, 4, 6]
+            finally:
+                os._exit(0 if ok else 1)
+        _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0

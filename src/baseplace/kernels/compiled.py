@@ -56,7 +56,16 @@ def thread_count() -> int:
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 _POOLS_LOCK = threading.Lock()
 _WORKER = threading.local()  # .busy: this thread is one of map_on_threads' workers
-os.register_at_fork(after_in_child=_POOLS.clear)  # a forked child has none of the threads
+
+
+def _after_fork_in_child() -> None:
+    """A forked child has none of the pools' threads, and maybe a lock held by one of them."""
+    global _POOLS_LOCK
+    _POOLS.clear()
+    _POOLS_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_after_fork_in_child)
 
 
 def spread(work: int, threshold: int) -> bool:
