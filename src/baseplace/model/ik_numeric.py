@@ -143,9 +143,9 @@ class NumericIK:
         Joint ranges the solutions stay in [rad or m].
     branches : Branches
     free_joint : int or None
-        The held joint of a redundant arm.
+        The held (revolute) joint of a redundant arm.
     free_values : tuple of float
-        Its held positions [rad or m], one set of configurations each.
+        Its held angles [rad], one set of configurations each; NaN for the set where it is free.
     n_starts, retry_starts, max_iterations, seed : int
     held_starts : int
         Starts for a held angle its neighbour's solutions do not reach (the free set is the
