@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -133,10 +132,6 @@ class SweepStore:
         self.done.flush()
         atomic_write_text(path, json.dumps(manifest, indent=2) + "\n")  # last: the store is whole
 
-    @property
-    def steps_done(self) -> int:
-        return int(np.count_nonzero(self.done))
-
     def is_done(self, start: int, stop: int) -> bool:
         """Whether every step within bases ``[start, stop)`` is on disk."""
         return bool(self.done[start // self.step : -(-stop // self.step)].all())
@@ -147,9 +142,3 @@ class SweepStore:
             array.flush()
         self.done[start // self.step : -(-stop // self.step)] = True
         self.done.flush()
-
-    def remove(self) -> None:
-        """Delete the store (once its maps are saved elsewhere)."""
-        self.arrays.clear()
-        del self.done
-        shutil.rmtree(self.folder, ignore_errors=True)
