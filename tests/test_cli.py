@@ -276,8 +276,8 @@ BROKEN_CLI = {
     "unknown robot": (_broken(("paper-arm", "kuka-kr16")), "robot: unknown robot"),
     "unreachable": (_broken(("[1.2, 0.8, 0.6]", "[9, 0.8, 0.6]")), "search: no base can do this task"),
     "nan": (_broken(("[1.2, 0.8, 0.6]", "[1.2, .nan, 0.6]")), "moves[0].start"),
-    "zero duration": (_broken(("duration: 1.0", "duration: 0")), "moves[0].duration: must be positive"),
-    "negative duration": (_broken(("duration: 1.0", "duration: -1")), "moves[0].duration: must be positive"),
+    "zero duration": (_broken(("duration: 1.0", "duration: 0")), "moves[0].duration: expected 0.001 to"),
+    "negative duration": (_broken(("duration: 1.0", "duration: -1")), "moves[0].duration: expected 0.001"),
     "zero step": (_broken(('x: "-1:0.1:1"', 'x: "-1:0:1"')), "search.x"),
     "grid too large": (_broken(('x: "-1:0.1:1"', 'x: "-1:1e-12:1"')), "search.x"),
 }

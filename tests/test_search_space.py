@@ -49,8 +49,8 @@ def test_other_forms():
         (float("nan"), "finite"),
         ([], "no values"),
         ("0:1e-9:100", "more than"),
-        ("1e400", "finite"),
-        ("0:1e400:1e401", "finite"),
+        ("1e400", "out of scale"),
+        ("0:1e400:1e401", "out of scale"),
     ],
 )
 def test_bad_ranges_raise_clear_errors(bad, words):

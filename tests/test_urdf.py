@@ -429,10 +429,10 @@ def test_negative_mass_is_named():
     text = """<robot name="r"><link name="a"/><link name="b"><inertial><mass value="-1"/>
       </inertial></link><joint name="j" type="revolute"><parent link="a"/><child link="b"/>
       </joint></robot>"""
-    with pytest.raises(RobotFileError, match=r"link 'b' <inertial> <mass>.*negative"):
+    with pytest.raises(RobotFileError, match=r"link 'b' <inertial> <mass>.*expected 0 to 100000 kg, got -1"):
         parse_urdf(text)
 
 
 def test_missing_file_is_a_robot_file_error(tmp_path):
-    with pytest.raises(RobotFileError, match="cannot read"):
+    with pytest.raises(RobotFileError, match="no such file"):
         load_urdf(tmp_path / "nope.urdf")

@@ -1,11 +1,36 @@
-"""baseplace: where to put an industrial arm's base so that its moves cost the least energy."""
+"""baseplace: where to put an industrial arm's base so that its moves cost the least energy.
 
-__version__ = "0.1.0"  # before the imports: the sweep store records it
+The names below load on first use, so that ``baseplace --help`` (and a Ctrl-C while it starts)
+does not wait for the numerical stack.
+"""
 
-from .model.registry import BUILTIN_ROBOTS, load_robot
-from .model.robot import IKResult, RobotModel
-from .model.task import Criterion, Move, Task
-from .study import PlacementProblem, compare, cost_maps, run_method
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"  # the sweep store records it
+
+if TYPE_CHECKING:
+    from .model.registry import BUILTIN_ROBOTS, load_robot
+    from .model.robot import IKResult, RobotModel
+    from .model.task import Criterion, Move, Task
+    from .study import PlacementProblem, compare, cost_maps, run_method  # type: ignore[no-redef]
+
+#: Each public name -> the module that defines it.
+_HOMES = {
+    "BUILTIN_ROBOTS": ".model.registry",
+    "load_robot": ".model.registry",
+    "IKResult": ".model.robot",
+    "RobotModel": ".model.robot",
+    "Criterion": ".model.task",
+    "Move": ".model.task",
+    "Task": ".model.task",
+    "PlacementProblem": ".study",
+    "compare": ".study",
+    "cost_maps": ".study",
+    "run_method": ".study",
+}
 
 __all__ = [
     "BUILTIN_ROBOTS",
@@ -20,3 +45,15 @@ __all__ = [
     "load_robot",
     "run_method",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _HOMES:
+        value = getattr(importlib.import_module(_HOMES[name], __name__), name)
+        globals()[name] = value  # found once
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOMES))

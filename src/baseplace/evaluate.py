@@ -171,8 +171,10 @@ class Evaluation:
             return f"{name} would leave its position range"
         if reason in (Reason.VELOCITY_LIMIT, Reason.TORQUE_LIMIT) and j >= 0:
             what = "speed" if reason == Reason.VELOCITY_LIMIT else "torque"
-            over = 100.0 * (float(self.limit_ratio[i]) - 1.0)
-            return f"{name} would need {over:.0f}% more than its rated {what}"
+            ratio = float(self.limit_ratio[i])
+            if ratio < 10:
+                return f"{name} would need {100.0 * (ratio - 1.0):.0f}% more than its rated {what}"
+            return f"{name} would need {ratio:.3g} times its rated {what}"
         return reason.text
 
 
@@ -263,10 +265,18 @@ class _Setup:
     def move_chains(self) -> tuple[Chain, ...]:
         """The robot's chain with each move's payload."""
         task = self.task
-        return tuple(
-            self.robot.with_payload(task.payload_kg if m.payload_kg is None else m.payload_kg).chain
-            for m in task.moves
-        )
+        payloads = [task.payload_kg if m.payload_kg is None else m.payload_kg for m in task.moves]
+        chains = {p: self.robot.with_payload(p).chain for p in set(payloads)}
+        return tuple(chains[p] for p in payloads)
+
+    @cached_property
+    def move_groups(self) -> dict[tuple[float, float], list[int]]:
+        """Moves by (duration [s], payload [kg]): those whose dynamics share a kernel call."""
+        groups: dict[tuple[float, float], list[int]] = {}
+        for m, move in enumerate(self.task.moves):
+            payload = self.task.payload_kg if move.payload_kg is None else move.payload_kg
+            groups.setdefault((move.duration_s, payload), []).append(m)
+        return groups
 
     @cached_property
     def closed_cycle(self) -> bool:
@@ -327,7 +337,8 @@ class _Setup:
         for failed, code in (
             (speed_ratio.max(-1) > 1, _VELOCITY_LIMIT),
             (torque_ratio.max(-1) > 1, _TORQUE_LIMIT),
-            (~np.isfinite(cost), _NOT_FINITE),
+            # every criterion, not only the one searched: feasibility must not depend on it
+            (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), _NOT_FINITE),
         ):
             reason = np.where((reason == _FEASIBLE) & failed, code, reason)
         masked = np.where(reason == _FEASIBLE, cost, np.inf)
@@ -399,34 +410,38 @@ class _Setup:
     def _solved_criteria(
         self, q_start: FloatArray, q_goal: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """:meth:`_move_criteria` of configurations that all have their joint ends."""
+        """:meth:`_move_criteria` of configurations that all have their joint ends.
+
+        Moves of equal duration and payload go through the kernel together, as extra bases: a
+        cycle of thousands of moves then costs a few kernel calls, not one per move."""
         task, rule = self.task, self.rule
         n_bases, n_moves, k, n = q_start.shape
-        move_work = np.empty((n_bases, n_moves, k, n))
-        joint_energy = np.zeros((n_bases, k, n))
-        absolute = np.zeros((n_bases, k, n))
-        peak = np.zeros((n_bases, k, n))
-        for m, move in enumerate(task.moves):
-            cuts = breakpoints(task.profile) * move.duration_s
+        signed = np.empty((n_bases, n_moves, k, n))
+        absolute = np.empty((n_bases, n_moves, k, n))
+        peak = np.empty((n_bases, n_moves, k, n))
+        for (duration_s, _), moves in self.move_groups.items():
+            cuts = breakpoints(task.profile) * duration_s
             times = piece_times(cuts, rule)  # (P, K)
+            g = len(moves)
             pieces = move_criteria_of_paths(
-                self.move_chains[m],
+                self.move_chains[moves[0]],
                 task.profile,
-                q_start[:, m],
-                q_goal[:, m],
-                move.duration_s,
+                q_start[:, moves].reshape(n_bases * g, k, n),
+                q_goal[:, moves].reshape(n_bases * g, k, n),
+                duration_s,
                 times,
                 rule,
-            )  # (N, k, P, n) each
+            )  # (N g, k, P, n) each
             crit = over_the_move(*pieces, np.diff(cuts))
-            move_work[:, m] = crit.signed_work_j
-            absolute += crit.absolute_work_j
-            if self.criterion.energy == "absolute":
-                joint_energy += crit.absolute_work_j
-            else:
-                joint_energy += np.abs(crit.signed_work_j)
-            peak = np.maximum(peak, crit.peak_torque_nm)
-        return move_work, joint_energy, absolute, peak
+            signed[:, moves] = crit.signed_work_j.reshape(n_bases, g, k, n)
+            absolute[:, moves] = crit.absolute_work_j.reshape(n_bases, g, k, n)
+            peak[:, moves] = crit.peak_torque_nm.reshape(n_bases, g, k, n)
+        cycle_absolute = absolute.sum(axis=1)
+        if self.criterion.energy == "absolute":
+            joint_energy = cycle_absolute
+        else:
+            joint_energy = np.abs(signed).sum(axis=1)
+        return signed, joint_energy, cycle_absolute, peak.max(axis=1)
 
     def _ik(self, bases: FloatArray) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int64]]:
         """Joint positions at every move's start and goal per configuration (N, 2M, k, n), a reason

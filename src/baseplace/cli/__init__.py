@@ -1,23 +1,24 @@
 """The ``baseplace`` command line: ``main(argv=None) -> int``.
 
 Exit status 0 on success, 2 on bad input (a task file, an argument, a task no base can do) with
-one line ``baseplace: error: <file>: <field>: <message>`` on stderr, 1 when writing results fails.
-``--debug`` re-raises instead, with the traceback.
+one line ``baseplace: error: <file>: <field>: <message>`` on stderr, 1 when writing results fails,
+130 after Ctrl-C (SIGINT) and 143 after SIGTERM, each with one line and no temporary file left.
+``--debug`` re-raises instead, with the traceback. Names from the user's files are printed with
+their control characters escaped.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
-from ..io.taskfile import TaskFileError
-from ..model.task import CRITERIA
-from ..search import DEFAULT_BUDGET, METHODS
-from ..study import DEFAULT_MAX_GRID, InputError
+from . import signals
+from .text import printable
 
 __all__ = ["main", "build_parser"]
 
@@ -115,14 +116,17 @@ def _dask_address(text: str) -> str:
     return address
 
 
-_PACS = METHODS["pacs"].parameters
-_BUDGET_HELP = (
-    f"distinct evaluations (default {DEFAULT_BUDGET}; PACS: {int(_PACS['max_iterations'])} "
-    f"iterations x {int(_PACS['n_ants'])} ants)"
-)
-
-
 def build_parser() -> argparse.ArgumentParser:
+    # the tables of names load here, not on import, so that the module imports in milliseconds
+    from ..model.task import CRITERIA
+    from ..search import DEFAULT_BUDGET, METHODS
+    from ..study import DEFAULT_MAX_GRID
+
+    pacs = METHODS["pacs"].parameters
+    budget_help = (
+        f"distinct evaluations (default {DEFAULT_BUDGET}; PACS: {int(pacs['max_iterations'])} "
+        f"iterations x {int(pacs['n_ants'])} ants)"
+    )
     common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print one JSON document on stdout")
     common.add_argument("--out", metavar="DIR", help="write result files (JSON, figures) into DIR")
@@ -177,7 +181,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--method", choices=list(METHODS), help="search method (default: the task file's, else pacs)"
     )
     p.add_argument("--seed", type=_seed, help="random seed (default: the task file's, else 0)")
-    p.add_argument("--budget", type=_positive_int, help=_BUDGET_HELP)
+    p.add_argument("--budget", type=_positive_int, help=budget_help)
     max_grid_option(p)
     dask_option(p)
     criterion_options(p)
@@ -221,9 +225,22 @@ def _version() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (130 after SIGINT, 143 after SIGTERM)."""
     raw = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in raw
+    try:
+        with signals.handled(own_process=argv is None):
+            status = _run(raw, debug)
+            signals.check()  # a signal swallowed on its way still ends the command as one
+            return status
+    except KeyboardInterrupt as exc:
+        if debug:
+            raise
+        stop = exc if isinstance(exc, signals.Interrupted) else signals.Interrupted(signal.SIGINT)
+        return _fail(stop.word, status=stop.status)
+
+
+def _run(raw: list[str], debug: bool) -> int:
     try:
         args = build_parser().parse_args(_join_base(raw))
     except UsageError as exc:
@@ -232,14 +249,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(str(exc))
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    from . import commands  # the numerical stack loads only for a real command
+    from ..io.taskfile import TaskFileError
+    from ..study import InputError
 
     try:
+        from . import commands  # the numerical stack loads only for a real command
+
         with warnings.catch_warnings():  # restores the caller's warning display afterwards
             warnings.showwarning = _warn
             return commands.run(args)
     except (TaskFileError, InputError, UsageError) as exc:
-        if args.debug:
+        if debug:
             raise
         return _fail(str(exc))
     except BrokenPipeError:  # e.g. `baseplace ... | head`: the reader has gone, nothing to report
@@ -248,22 +268,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except OSError as exc:
-        if args.debug:
+        if debug:
             raise
         return _fail(f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "), status=1)
-    except KeyboardInterrupt:
-        if args.debug:
-            raise
-        return _fail("interrupted", status=130)
 
 
 def _warn(message: Warning | str, category: type[Warning], *args: object, **kwargs: object) -> None:
     """A warning as one line on stderr, with no source line (the file is in the message)."""
     text = " ".join(str(message).split())
-    print(f"baseplace: warning: {text}", file=sys.stderr)
+    print(f"baseplace: warning: {printable(text)}", file=sys.stderr)
 
 
 def _fail(message: str, status: int = 2) -> int:
     text = " ".join(message.split())  # one line, whatever the message holds
-    print(f"baseplace: error: {text}", file=sys.stderr)
+    print(f"baseplace: error: {printable(text)}", file=sys.stderr)
     return status

@@ -7,6 +7,7 @@ import time
 from typing import TextIO
 
 from ..io.files import atomic_save_npz, atomic_write_bytes, atomic_write_text
+from . import signals
 
 __all__ = ["Progress", "atomic_save_npz", "atomic_write_bytes", "atomic_write_text"]
 
@@ -29,6 +30,7 @@ class Progress:
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
     def __call__(self, done: int, total: int, note: str = "") -> None:
+        signals.check()  # a step of a long run: where a swallowed Ctrl-C takes effect
         if not self.enabled:
             return
         now = time.perf_counter()
@@ -36,8 +38,8 @@ class Progress:
         if elapsed < 1.0 or now - self.last < (0.1 if self.tty else 3.0):
             return
         self.last = now
-        share = f" {done}/{total}" if total else f" {done}"
-        text = f"{self.label}:{share} ({elapsed:.0f} s) {note}".rstrip()
+        share = f" {done}/{total}" if total else (f" {done}" if done else "")
+        text = f"{self.label}{':' if share else ''}{share} ({elapsed:.0f} s) {note}".rstrip()
         if self.tty:
             self.stream.write("\r\x1b[K" + text)
         else:

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from . import bounds
+
 REVOLUTE = 0
 PRISMATIC = 1
 
@@ -94,10 +96,12 @@ class Chain:
             raise ValueError("Chain.joint_type: each entry must be REVOLUTE (0) or PRISMATIC (1)")
         joint_type.setflags(write=False)
         object.__setattr__(self, "joint_type", joint_type)
-        if np.any(self.mass < 0):
-            raise ValueError("Chain.mass: masses must be non-negative")
-        if np.any(self.armature < 0):
-            raise ValueError("Chain.armature: armatures must be non-negative")
+        for i in range(n):
+            bounds.mass_kg(self.mass[i], f"Chain.mass[{i}]")
+            bounds.inertia_kg_m2(self.inertia[i], f"Chain.inertia[{i}]")
+            bounds.within(self.armature[i], f"Chain.armature[{i}]", 0.0, bounds.INERTIA_KG_M2, "kg m^2")
+        for name in ("joint_translation", "com", "tool_translation"):
+            bounds.lengths_m(getattr(self, name), f"Chain.{name}")
 
     @property
     def n_joints(self) -> int:
@@ -109,8 +113,7 @@ class Chain:
         The payload merges into the last body (parallel-axis theorem), so the dynamics kernels need
         no special case for it.
         """
-        if mass_kg < 0 or not np.isfinite(mass_kg):
-            raise ValueError(f"payload mass must be a finite non-negative number, got {mass_kg}")
+        mass_kg = bounds.mass_kg(mass_kg, "payload")
         if mass_kg == 0:
             return self
         m0 = self.mass[-1]

@@ -8,6 +8,7 @@ from typing import cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..kernels import bounds
 from ..kernels.chain import REVOLUTE, Chain, FloatArray, replace_arrays
 from ..kernels.dynamics import inverse_dynamics
 from ..kernels.kinematics import Kinematics, forward_kinematics
@@ -106,6 +107,18 @@ class RobotModel:
                 raise ValueError(f"{self.name}: joint index {j} outside 0..{n - 1}")
         if np.any(self.position_limits[:, 0] > self.position_limits[:, 1]):
             raise ValueError(f"{self.name}: a position limit has low > high")
+        finite = self.position_limits[np.isfinite(self.position_limits)]
+        if np.isnan(self.position_limits).any() or np.any(np.abs(finite) > bounds.POSITION_LIMIT):
+            raise ValueError(
+                f"{self.name}: position limits must be within +-{bounds.POSITION_LIMIT:g} (rad or m) "
+                "or infinite"
+            )
+        for what, ratings, unit in (
+            ("velocity_limits", self.velocity_limits, "rad/s or m/s"),
+            ("torque_limits", self.torque_limits, "N m or N"),
+        ):
+            for j, value in enumerate(ratings):
+                bounds.rating(value, f"{self.name}: {what}[{j}]", unit)
         if self.ik is None:  # the built-ins' closed form if the geometry has one, else numeric
             solver = recognise_closed_form(self.chain) or NumericIK.for_chain(
                 self.chain, self.position_limits

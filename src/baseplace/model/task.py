@@ -7,6 +7,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..kernels import bounds
 from ..kernels.criteria import pacs_t_cost
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
@@ -18,7 +19,8 @@ def _target(value: ArrayLike, what: str) -> NDArray[np.float64]:
     arr = np.array(value, dtype=float)
     if arr.shape not in ((3,), (4, 4)):
         raise ValueError(f"{what}: expected a point (3,) or a pose (4, 4), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    bounds.lengths_m(arr if arr.shape == (3,) else arr[:3, 3], what)
+    if arr.shape == (4, 4) and not np.all(np.isfinite(arr)):
         raise ValueError(f"{what}: values must be finite")
     arr.setflags(write=False)
     return arr
@@ -33,10 +35,16 @@ class Move:
     start, goal : ndarray, shape (3,) or (4, 4)
         Tool point [m] or full tool pose in the world frame.
     duration_s : float
-        Time the move takes [s].
+        Time the move takes [s], within :data:`~baseplace.kernels.bounds.DURATION_S`.
     payload_kg : float or None
         Mass carried during this move [kg]; the task's payload when None (e.g. 0 on the way back
         from a place).
+
+    Raises
+    ------
+    ValueError
+        For a value outside the bounds of :mod:`baseplace.kernels.bounds` (points within 1 km of
+        the origin, durations 1 ms to 1e5 s, masses up to 1e5 kg).
     """
 
     start: NDArray[np.float64]
@@ -49,14 +57,12 @@ class Move:
     ) -> None:
         object.__setattr__(self, "start", _target(start, "move start"))
         object.__setattr__(self, "goal", _target(goal, "move goal"))
-        object.__setattr__(self, "duration_s", float(duration_s))
-        if payload_kg is not None and not (np.isfinite(payload_kg) and payload_kg >= 0):
-            raise ValueError(f"move payload must be a non-negative mass, got {payload_kg}")
-        object.__setattr__(self, "payload_kg", None if payload_kg is None else float(payload_kg))
+        object.__setattr__(self, "duration_s", bounds.duration_s(duration_s, "move duration"))
+        if payload_kg is not None:
+            payload_kg = bounds.mass_kg(payload_kg, "move payload")
+        object.__setattr__(self, "payload_kg", payload_kg)
         if self.start.shape != self.goal.shape:
             raise ValueError("move start and goal must both be points or both be poses")
-        if not (np.isfinite(self.duration_s) and self.duration_s > 0):
-            raise ValueError(f"move duration must be positive, got {self.duration_s}")
 
     @property
     def is_pose(self) -> bool:
@@ -93,8 +99,7 @@ class Task:
             raise ValueError("moves must all give points or all give poses")
         if self.profile not in PROFILES:
             raise ValueError(f"profile must be one of {', '.join(PROFILES)}, got {self.profile!r}")
-        if not (np.isfinite(self.payload_kg) and self.payload_kg >= 0):
-            raise ValueError(f"payload must be a non-negative mass, got {self.payload_kg}")
+        object.__setattr__(self, "payload_kg", bounds.mass_kg(self.payload_kg, "payload"))
 
 
 @dataclass(frozen=True)
@@ -122,7 +127,7 @@ class Criterion:
     Raises
     ------
     ValueError
-        For an unknown kind or energy mode, a non-finite gamma, or ``"absolute-work"`` with
+        For an unknown kind or energy mode, a gamma outside +-10, or ``"absolute-work"`` with
         ``energy="signed"``.
     """
 
@@ -141,8 +146,7 @@ class Criterion:
             raise ValueError(f"energy must be 'signed' or 'absolute', got {self.energy!r}")
         if self.kind == "absolute-work" and self.energy != "absolute":
             raise ValueError("absolute-work counts the absolute work: it cannot take energy='signed'")
-        if not np.isfinite(self.gamma):
-            raise ValueError("gamma must be finite")
+        object.__setattr__(self, "gamma", bounds.gamma(self.gamma))
         object.__setattr__(self, "energy_joints", tuple(int(j) for j in self.energy_joints))
 
     @property

@@ -13,7 +13,7 @@ from .continuous import free_dimensions, index_bounds, penalised, to_indices
 from .objective import CachedObjective, Objective
 from .result import STOPPED_BY_CALLBACK, Callback, SearchResult, build_result, call_back
 from .space import SearchSpace
-from .strategy import check_budget, make_rng
+from .strategy import STALL_ITERATIONS, check_budget, make_rng
 
 
 def run(
@@ -66,7 +66,7 @@ def run(
     cache = CachedObjective(objective, space, budget)
     free = free_dimensions(space)
     history: list[float] = []
-    state: dict[str, Any] = {"stopped": False, "runs": 0}
+    state: dict[str, Any] = {"stopped": False, "runs": 0, "stalled": 0, "seen": 0}
 
     def current(message: str, success: bool | None = None) -> SearchResult:
         return build_result(
@@ -97,8 +97,10 @@ def run(
     def de_callback(intermediate_result: Any) -> bool:
         history.append(cache.best_cost)
         stop = call_back(callback, lambda: current("running", False))
-        if cache.exhausted:  # the run is over anyway: a stop request changes nothing
-            return True
+        state["stalled"] = state["stalled"] + 1 if cache.evaluations == state["seen"] else 0
+        state["seen"] = cache.evaluations
+        if cache.exhausted or cache.complete or state["stalled"] >= STALL_ITERATIONS:
+            return True  # the run is over anyway (nothing new to find): a stop request changes nothing
         state["stopped"] = stop
         return stop
 
@@ -110,7 +112,7 @@ def run(
             cost,
             bounds,
             strategy=strategy,
-            maxiter=budget,
+            maxiter=cache.budget,
             popsize=popsize,
             tol=tol,
             mutation=mutation,
@@ -124,10 +126,12 @@ def run(
             x0=x0 if state["runs"] == 0 else None,
         )
         state["runs"] += 1
-        if cache.evaluations == before or cache.remaining == 0:
+        if cache.evaluations == before or cache.remaining == 0 or state["stalled"] >= STALL_ITERATIONS:
             break
     if state["stopped"]:
         return current(STOPPED_BY_CALLBACK, False)
+    if cache.complete:
+        return current(f"every base of the space ({space.size}) evaluated")
     if cache.exhausted or cache.remaining == 0:
-        return current(f"budget of {budget} distinct evaluations spent")
+        return current(f"budget of {cache.budget} distinct evaluations spent")
     return current(f"{state['runs']} differential evolution runs converged")

@@ -50,7 +50,8 @@ class CachedObjective:
         ``objective(bases (N, d)) -> costs (N,)``.
     space : SearchSpace
     budget : int, optional
-        Largest number of distinct grid points to evaluate; unlimited when None.
+        Largest number of distinct grid points to evaluate; unlimited when None. A budget larger
+        than the space is the space's size: no base is evaluated twice.
 
     Attributes
     ----------
@@ -68,7 +69,7 @@ class CachedObjective:
             raise ParameterError("budget", f"budget must be a positive number of evaluations, got {budget}")
         self.objective = objective
         self.space = space
-        self.budget = budget
+        self.budget = None if budget is None else min(int(budget), space.size)
         self.evaluations = 0
         self.calls = 0
         self.exhausted = False
@@ -81,6 +82,11 @@ class CachedObjective:
     def remaining(self) -> int | None:
         """Distinct evaluations left, or None when unlimited."""
         return None if self.budget is None else self.budget - self.evaluations
+
+    @property
+    def complete(self) -> bool:
+        """Every base of the space has been evaluated: nothing new can be found."""
+        return self.evaluations >= self.space.size
 
     def __contains__(self, flat: int) -> bool:
         return int(flat) in self._costs

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
@@ -9,6 +10,8 @@ from numbers import Real
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ..kernels import bounds
 
 #: The coordinates a base placement can search over, in this order.
 COORDINATES = ("x", "y", "z", "yaw")
@@ -19,6 +22,10 @@ SWEEP_CHUNK = 8192
 
 #: Largest number of values one text range may expand to.
 MAX_RANGE_VALUES = 10_000_000
+#: Largest number of bases a space may hold (its indices stay exact in int64 and float64).
+MAX_SPACE_BASES = 10**15
+#: Decimal exponents a number in a text range may have: 1e-12 to 1e12 (and 0).
+_EXPONENTS = (-12, 12)
 
 RangeSpec = str | float | int | Sequence[float] | NDArray[np.float64]
 
@@ -30,6 +37,11 @@ def _decimal(text: str, where: str) -> Decimal:
         raise ValueError(f"range {where!r}: {text.strip()!r} is not a number") from None
     if not value.is_finite():
         raise ValueError(f"range {where!r}: {text.strip()!r} is not a finite number")
+    if value != 0 and not _EXPONENTS[0] <= value.adjusted() <= _EXPONENTS[1]:
+        raise ValueError(
+            f"range {where!r}: {text.strip()[:40]!r} is out of scale (numbers from 1e{_EXPONENTS[0]} "
+            f"to 1e{_EXPONENTS[1]}, or 0)"
+        )
     return value
 
 
@@ -126,10 +138,18 @@ class SearchSpace:
                 raise ValueError(f"coordinate {name}: needs at least one finite value")
             if np.any(np.diff(arr) <= 0):
                 raise ValueError(f"coordinate {name}: values must be strictly increasing")
+            if name == "yaw":
+                if np.abs(arr).max() > np.deg2rad(bounds.ANGLE_DEG):
+                    raise ValueError(f"coordinate yaw: expected angles within +-{bounds.ANGLE_DEG:g} deg")
+            else:
+                bounds.lengths_m(arr, f"coordinate {name}")
             arr.setflags(write=False)
             values.append(arr)
         object.__setattr__(self, "names", names)
         object.__setattr__(self, "values", tuple(values))
+        size = math.prod(v.size for v in values)  # Python integers: no overflow
+        if size > MAX_SPACE_BASES:
+            raise ValueError(f"the space has {size:.3g} bases, more than {MAX_SPACE_BASES:.0e}")
 
     @classmethod
     def from_ranges(cls, ranges: Mapping[str, RangeSpec]) -> SearchSpace:
@@ -175,7 +195,7 @@ class SearchSpace:
     @property
     def size(self) -> int:
         """Number of grid points."""
-        return int(np.prod(self.shape, dtype=np.int64))
+        return math.prod(self.shape)
 
     def bases(self, indices: ArrayLike) -> NDArray[np.float64]:
         """Coordinates of grid points.

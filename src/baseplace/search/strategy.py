@@ -21,6 +21,12 @@ from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult,
 #: Distinct evaluations of a search that is given no budget.
 DEFAULT_BUDGET = 500
 
+#: Consecutive iterations that evaluate no new base after which a run ends: its best can change
+#: only through a new base, so a run that keeps asking for known ones (a converged colony on a
+#: small space, a budget far above the space) has nothing left to find. Far above what a run
+#: with the paper's settings ever sees, so it changes no result of theirs.
+STALL_ITERATIONS = 1000
+
 
 def make_rng(seed: int | None) -> np.random.Generator:
     """The run's only generator: ``np.random.default_rng(seed)``."""
@@ -76,7 +82,9 @@ def drive(
     trace_asked: bool = False,
     start: float | None = None,
 ) -> SearchResult:
-    """Run an ask/tell strategy until it ends, the budget is spent or the callback stops it.
+    """Run an ask/tell strategy until it ends, the budget is spent, every base of the space is
+    evaluated, :data:`STALL_ITERATIONS` iterations in a row find no new base, or the callback
+    stops it (so the run time is bounded by the space, whatever the budget or ``max_iterations``).
 
     Parameters
     ----------
@@ -127,11 +135,18 @@ def drive(
         )
 
     spent = f"budget of {cache.budget} distinct evaluations spent"
+    stalled = 0
     for _ in range(max_iterations):
+        if cache.complete:
+            return current(f"every base of the space ({space.size}) evaluated")
+        if stalled >= STALL_ITERATIONS:
+            return current(f"{STALL_ITERATIONS} iterations in a row found no new base")
         indices = strategy.ask()
         if len(indices) == 0:
             return current(spent if cache.remaining == 0 else "the strategy has nothing left to try")
+        before = cache.evaluations
         costs = cache(indices)
+        stalled = stalled + 1 if cache.evaluations == before else 0
         strategy.tell(indices, costs)
         own = strategy.best()
         history.append(own[0] if own is not None else cache.best_cost)

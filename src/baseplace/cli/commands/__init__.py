@@ -10,6 +10,7 @@ from .compare import cmd_compare, cmd_demo
 from .cost_map import cmd_map
 from .evaluate_solve import cmd_evaluate, cmd_solve
 from .robots import cmd_export_urdf, cmd_robots
+from .shared import check_out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,4 +23,5 @@ def run(args: argparse.Namespace) -> int:
         "export-urdf": cmd_export_urdf,
         "demo": cmd_demo,
     }[args.command]
+    check_out(getattr(args, "out", None))
     return handler(args)

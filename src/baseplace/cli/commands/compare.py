@@ -9,12 +9,14 @@ from pathlib import Path
 from typing import Any
 
 from ... import reports, study
-from ...io.taskfile import TaskFile, TaskFileError, load_task_file, parse_task_text
+from ...io.taskfile import TaskFile, TaskFileError, parse_task_text
 from ..output import Progress, atomic_write_text
 from .figures import compare_figures
 from .shared import (
+    check_reachable,
     emit,
     files_text,
+    load,
     make_progress,
     out_dir,
     search_settings,
@@ -27,13 +29,13 @@ DEMO_EXAMPLE = "example3.yaml"
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    tf = load_task_file(args.task)
+    tf = load(args)
     return compare_and_report(args, tf, out_dir(args))
 
 
 def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None) -> int:
     problem = tf.problem
-    study.check_reachable(problem, tf.criterion.with_kind("index-ed"))
+    check_reachable(args, problem, tf.criterion.with_kind("index-ed"))
     current: list[Progress] = []
 
     def progress(label: str) -> Progress:

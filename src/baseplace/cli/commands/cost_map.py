@@ -9,19 +9,28 @@ from typing import Any
 import numpy as np
 
 from ... import reports, study
-from ...io.taskfile import load_task_file
 from ...model.task import Criterion
 from ..output import atomic_save_npz
 from .figures import surface_figure
-from .shared import criterion_from_args, emit, files_text, make_progress, out_dir, task_line, task_summary
+from .shared import (
+    check_reachable,
+    criterion_from_args,
+    emit,
+    files_text,
+    load,
+    make_progress,
+    out_dir,
+    task_line,
+    task_summary,
+)
 
 
 def cmd_map(args: argparse.Namespace) -> int:
-    tf = load_task_file(args.task)
+    tf = load(args)
     criterion = criterion_from_args(args, tf)
     problem = tf.problem
     study.check_grid_size(problem, args.max_grid)
-    study.check_reachable(problem, criterion)
+    check_reachable(args, problem, criterion)
     out = out_dir(args, default="out/map")
     assert out is not None
     store = out / "map.sweep"  # the sweep streams here: run again after a stop, it resumes

@@ -10,13 +10,14 @@ import numpy as np
 
 from ... import reports, study
 from ...evaluate import Evaluation
-from ...io.taskfile import load_task_file
 from ...search import METHODS
 from .figures import solve_figures
 from .shared import (
+    check_reachable,
     criterion_from_args,
     emit,
     files_text,
+    load,
     make_progress,
     out_dir,
     search_settings,
@@ -27,7 +28,7 @@ from .shared import (
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    tf = load_task_file(args.task)
+    tf = load(args)
     base = np.array(args.base, dtype=float)
     if base.size == 4:
         base[3] = np.deg2rad(base[3])
@@ -43,7 +44,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
-    tf = load_task_file(args.task)
+    tf = load(args)
     problem = tf.problem
     method = args.method or tf.method.name
     criterion = criterion_from_args(args, tf, method)
@@ -52,7 +53,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
     elif args.dask is not None:
         why = f"only the exhaustive search runs on Dask: add --method grid (this run's is {method})"
         raise study.InputError("--dask", "", why)
-    study.check_reachable(problem, criterion)
+    check_reachable(args, problem, criterion)
     human = problem.evaluate(problem.human_base(), criterion)
     out = out_dir(args)
     # an exhaustive search streams into OUT/solve.sweep: run again after a stop, it resumes

@@ -3,24 +3,82 @@
 from __future__ import annotations
 
 import argparse
+import os
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from ... import reports
-from ...io.taskfile import TaskFile
+from ... import reports, study
+from ...io.taskfile import TaskFile, load_task_file
 from ...model.task import Criterion
-from ...study import InputError
+from ...study import InputError, PlacementProblem
 from ..output import Progress, atomic_write_text
+from ..text import printable
 
 
 def emit(args: argparse.Namespace, document: dict[str, Any], text: str) -> None:
     """The JSON document or the text on stdout."""
-    print(reports.dumps(document) if args.json else text)
+    print(reports.dumps(document) if args.json else printable(text))
 
 
 def make_progress(args: argparse.Namespace, label: str) -> Progress:
     """A progress indicator on stderr, silent with ``--quiet``."""
     return Progress(label, enabled=not args.quiet)
+
+
+def check_out(out: str | None) -> None:
+    """Refuse an ``--out`` that cannot take the results, before anything is computed: empty, an
+    existing file, or inside a folder this process cannot write to."""
+    if out is None:
+        return
+    if not out.strip():
+        raise InputError("--out", "", "expected a folder name, got an empty one")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise InputError("--out", "", f"{out} exists and is not a folder")
+    existing = path
+    while not existing.exists():  # the folder is made when the first file is written
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InputError("--out", "", f"{existing} is not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError("--out", "", f"cannot write into {existing} (permission denied)")
+
+
+@contextmanager
+def working(args: argparse.Namespace, label: str) -> Iterator[None]:
+    """Progress lines for a step that reports none of its own (reading a task file of thousands
+    of moves, the reachability check), from a background thread; silent with ``--quiet`` and
+    for a step shorter than a second."""
+    progress = make_progress(args, label)
+    stop = threading.Event()
+
+    def beat() -> None:
+        while not stop.wait(0.5):
+            progress(0, 0)
+
+    thread = threading.Thread(target=beat, name="baseplace-progress", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+        progress.done()
+
+
+def load(args: argparse.Namespace) -> TaskFile:
+    """The command's task file, read with progress."""
+    with working(args, f"reading {args.task}"):
+        return load_task_file(args.task)
+
+
+def check_reachable(args: argparse.Namespace, problem: PlacementProblem, criterion: Criterion) -> None:
+    """:func:`study.check_reachable`, with progress."""
+    with working(args, "looking for a base that can do the task"):
+        study.check_reachable(problem, criterion)
 
 
 def out_dir(args: argparse.Namespace, default: str | None = None) -> Path | None:

@@ -6,6 +6,7 @@ need more than one field (a table's row counts, a joint number against the robot
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -14,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ...kernels import bounds
 from ...kernels.dh import chain_from_dh
 from ...kernels.spatial import homogeneous, rpy_to_matrix
 from ...model.registry import BUILTIN_ROBOTS, load_robot
@@ -239,6 +241,13 @@ def _build_dh_robot(spec: DHRobotSpec, name: str) -> RobotModel:
             inertia[i] = _inertia_matrix(value)
         except ValueError as exc:
             raise TaskFileError(name, f"robot.inertia[{i}]", str(exc)) from None
+    unphysical = [str(i) for i in range(n) if bounds.breaks_triangle_inequality(inertia[i])]
+    if unphysical:
+        warnings.warn(
+            f"{name}: robot.inertia[{', '.join(unphysical)}]: the principal moments break the "
+            "triangle inequality (I1 <= I2 + I3), which every rigid body obeys; used as given",
+            stacklevel=2,
+        )
     tool_r = tool_p = None
     if spec.tool is not None:
         tool_r, tool_p = _rotation(spec.tool), np.array(spec.tool.position)
@@ -292,23 +301,24 @@ def _build_dh_robot(spec: DHRobotSpec, name: str) -> RobotModel:
 
 
 def _inertia_matrix(value: Any) -> NDArray[np.float64]:
-    arr = np.array(value, dtype=float) if isinstance(value, list) else np.array([])
-    if arr.shape == (3,):
-        out = np.diag(arr)
-    elif arr.shape == (6,):
-        ixx, iyy, izz, ixy, ixz, iyz = arr
-        out = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    elif arr.shape == (3, 3):
-        out = arr
+    """An inline table's inertia entry as a physical 3x3 matrix (see :func:`bounds.inertia_kg_m2`)."""
+    shape_error = ValueError(
+        "expected 3 principal moments, 6 numbers (ixx, iyy, izz, ixy, ixz, iyz) or a 3x3 matrix"
+    )
+    if not isinstance(value, list):
+        raise shape_error
+    if len(value) == 3 and all(isinstance(row, list) and len(row) == 3 for row in value):
+        out = np.array([[bounds.real(v, "") for v in row] for row in value])
+    elif len(value) in (3, 6):
+        arr = np.array([bounds.real(v, "") for v in value])
+        if arr.size == 3:
+            out = np.diag(arr)
+        else:
+            ixx, iyy, izz, ixy, ixz, iyz = arr
+            out = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     else:
-        raise ValueError(
-            "expected 3 principal moments, 6 numbers (ixx, iyy, izz, ixy, ixz, iyz) or a 3x3 matrix"
-        )
-    if not np.all(np.isfinite(out)):
-        raise ValueError("expected finite numbers")
-    if not np.allclose(out, out.T):
-        raise ValueError("the inertia matrix must be symmetric")
-    return out
+        raise shape_error
+    return bounds.inertia_kg_m2(out, "")
 
 
 def _build_criterion(spec: str | CriterionSpec, robot: RobotModel, name: str) -> Criterion:
@@ -352,6 +362,10 @@ def _build_space(spec: dict[str, Any], name: str) -> SearchSpace:
                 f'expected a range such as "-1:0.01:1" or a number, got {describe_value(value)}',
             )
         try:
+            if isinstance(value, list):
+                value = [bounds.real(v, "") for v in value]
+            elif not isinstance(value, str):
+                value = bounds.real(value, "")
             parse_range(value)
         except (ValueError, TypeError) as exc:
             raise TaskFileError(name, f"search.{key}", str(exc)) from None

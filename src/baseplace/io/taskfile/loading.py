@@ -1,4 +1,5 @@
-"""Reading a task file: YAML with no repeated keys, checked by :mod:`.schema`, built by :mod:`.build`.
+"""Reading a task file: bounded YAML (size, depth, aliases) with no repeated keys, checked by
+:mod:`.schema`, built by :mod:`.build`.
 
 Every failure on the way (an unreadable file, malformed YAML, the first pydantic error) becomes one
 :class:`~.errors.TaskFileError` with a dotted field path and a one-line message.
@@ -13,24 +14,83 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from ..reading import MAX_TASK_FILE_BYTES, FileReadError, read_bounded_text
 from .build import TaskFile, build_task_file
 from .errors import TaskFileError, describe_value
 from .schema import SPEC_MODELS, TaskSpec
 
+#: Deepest nesting of lists and mappings a task file may use (a real one needs 4).
+MAX_DEPTH = 32
+#: Most YAML nodes a task file may hold once its aliases are expanded (an alias bomb of a few
+#: hundred bytes expands to billions).
+MAX_NODES = 2_000_000
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """A safe loader that refuses a key given twice in one mapping (PyYAML keeps the last)."""
+
+#: libyaml's parser when PyYAML has it (ten times faster on a long cycle of moves), else PyYAML's.
+_SAFE_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _UniqueKeyLoader(_SAFE_LOADER):  # type: ignore[valid-type,misc]
+    """A safe loader that refuses a key given twice in one mapping (PyYAML keeps the last) and a
+    key that is not a name (a list, a mapping, a number)."""
 
 
 def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False) -> Any:
-    seen: set[Any] = set()
+    seen: set[str] = set()
     for key_node, _ in node.value:
+        mark = key_node.start_mark
+        if not isinstance(key_node, yaml.ScalarNode):
+            kind = "list" if isinstance(key_node, yaml.SequenceNode) else "mapping"
+            raise yaml.constructor.ConstructorError(None, None, f"a key must be a name, not a {kind}", mark)
         key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, str):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a key must be a name, got {key!r} (quote it to make it one)", mark
+            )
         if key in seen:
-            mark = key_node.start_mark
             raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice", mark)
         seen.add(key)
     return loader.construct_mapping(node, deep=deep)
+
+
+def _mark(event: yaml.Event) -> yaml.Mark | None:
+    mark = event.start_mark
+    return mark if isinstance(mark, yaml.Mark) else None
+
+
+def _check_size(text: str) -> None:
+    """Refuse nesting deeper than :data:`MAX_DEPTH` and more than :data:`MAX_NODES` nodes with
+    aliases expanded, from the parser's events (no recursion, nothing built)."""
+    depth = 0
+    total = 0
+    open_at: list[tuple[str | None, int]] = []  # per open collection: its anchor, nodes before it
+    anchored: dict[str, int] = {}  # anchor -> nodes it stands for
+    for event in yaml.parse(text, Loader=_SAFE_LOADER):
+        if isinstance(event, yaml.CollectionStartEvent):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise yaml.MarkedYAMLError(
+                    problem=f"nested more than {MAX_DEPTH} levels deep",
+                    problem_mark=_mark(event),
+                )
+            open_at.append((event.anchor, total))
+            total += 1
+        elif isinstance(event, yaml.CollectionEndEvent):
+            depth -= 1
+            anchor, before = open_at.pop()
+            if anchor is not None:
+                anchored[anchor] = total - before
+        elif isinstance(event, yaml.ScalarEvent):
+            total += 1
+            if event.anchor is not None:
+                anchored[event.anchor] = 1
+        elif isinstance(event, yaml.AliasEvent):
+            total += anchored.get(event.anchor or "", 1)
+        if total > MAX_NODES:
+            raise yaml.MarkedYAMLError(
+                problem=f"more than {MAX_NODES:,} values once its aliases (*name) are expanded",
+                problem_mark=_mark(event),
+            )
 
 
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
@@ -53,13 +113,9 @@ def load_task_file(path: str | Path) -> TaskFile:
     p = Path(path)
     label = str(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TaskFileError(label, "", "no such file") from None
-    except IsADirectoryError:
-        raise TaskFileError(label, "", "is a folder, not a task file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TaskFileError(label, "", f"cannot read it ({exc})") from None
+        text = read_bounded_text(p, MAX_TASK_FILE_BYTES)
+    except FileReadError as exc:
+        raise TaskFileError(label, "", str(exc)) from None
     return parse_task_text(text, name=label, folder=p.parent)
 
 
@@ -81,6 +137,7 @@ def parse_task_text(text: str, name: str = "<text>", folder: str | Path = ".") -
         As :func:`load_task_file` does, for everything after reading the file.
     """
     try:
+        _check_size(text)
         document = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark

@@ -8,12 +8,12 @@ one-line :class:`~.errors.TaskFileError`. Names of methods and criteria come fro
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
+from ...kernels import bounds
 from ...model.task import CRITERIA, PROFILES
 from ...search.registry import METHODS
 from .errors import describe_value
@@ -22,8 +22,9 @@ from .errors import describe_value
 PARAMETER_KEYS = {"max_iterations": "max_iterations", "ants": "n_ants", "q0": "q0", "rho": "rho", "xi": "xi"}
 
 
-def _numbers(n: int | tuple[int, ...]) -> Any:
-    """A validator for a list of ``n`` finite numbers (``n`` may be a tuple of allowed lengths)."""
+def _numbers(n: int | tuple[int, ...], bound: Callable[[Any, str], float] = bounds.real) -> Any:
+    """A validator for a list of ``n`` numbers (``n`` may be a tuple of allowed lengths), each
+    checked by ``bound`` (one of :mod:`baseplace.kernels.bounds`)."""
     allowed = (n,) if isinstance(n, int) else n
 
     def check(value: Any) -> list[float]:
@@ -31,14 +32,7 @@ def _numbers(n: int | tuple[int, ...]) -> Any:
             raise ValueError(f"expected {_count_text(allowed)}, got {describe_value(value)}")
         if len(value) not in allowed:
             raise ValueError(f"expected {_count_text(allowed)}, got {len(value)}")
-        out = []
-        for v in value:
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise ValueError(f"expected {_count_text(allowed)}, got a non-number {v!r}")
-            if not math.isfinite(v):
-                raise ValueError(f"expected finite numbers, got {v}")
-            out.append(float(v))
-        return out
+        return [bound(v, "") for v in value]
 
     return BeforeValidator(check)
 
@@ -47,16 +41,26 @@ def _count_text(allowed: tuple[int, ...]) -> str:
     return " or ".join(str(a) for a in allowed) + " numbers"
 
 
-def _finite(value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ValueError(f"expected a number, got {describe_value(value)}")
-    if not math.isfinite(value):
-        raise ValueError(f"expected a finite number, got {value}")
-    return float(value)
+def _human(value: Any) -> list[float]:
+    """The human base: x, y, z [m] and optionally a yaw [deg]."""
+    numbers = _numbers((3, 4)).func(value)
+    for i, v in enumerate(numbers):
+        (bounds.angle_deg if i == 3 else bounds.length_m)(v, "")
+    return [float(v) for v in numbers]
 
 
-Vec3 = Annotated[list[float], _numbers(3)]
-Number = Annotated[float, BeforeValidator(_finite)]
+def _checked(bound: Callable[[Any, str], float]) -> Any:
+    return BeforeValidator(lambda value: bound(value, ""))
+
+
+Vec3 = Annotated[list[float], _numbers(3, bounds.length_m)]
+Angles3 = Annotated[list[float], _numbers(3, bounds.angle_deg)]
+Mass = Annotated[float, _checked(bounds.mass_kg)]
+Duration = Annotated[float, _checked(bounds.duration_s)]
+Gamma = Annotated[float, _checked(bounds.gamma)]
+Positive = Annotated[float, _checked(lambda v, what: bounds.rating(v, what, ""))]
+Count = Annotated[int, Field(ge=1, strict=True)]
+Share = Annotated[float, Field(ge=0, le=1), _checked(bounds.real)]
 
 
 class _Strict(BaseModel):
@@ -67,14 +71,14 @@ class PoseSpec(_Strict):
     """A tool pose: position [m] and roll-pitch-yaw (fixed x, y, z axes) [deg]."""
 
     position: Vec3
-    rpy_deg: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    rpy_deg: Angles3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
 class MoveSpec(_Strict):
     start: Vec3 | PoseSpec
     goal: Vec3 | PoseSpec
-    duration: Number
-    payload: Annotated[float, Field(ge=0)] | None = None
+    duration: Duration
+    payload: Mass | None = None
 
     @field_validator("start", "goal", mode="before")
     @classmethod
@@ -83,22 +87,15 @@ class MoveSpec(_Strict):
             return PoseSpec.model_validate(value)
         return _numbers(3).func(value)
 
-    @field_validator("duration")
-    @classmethod
-    def _positive(cls, value: float) -> float:
-        if value <= 0:
-            raise ValueError(f"must be positive (seconds), got {value:g}")
-        return value
-
 
 class CriterionSpec(_Strict):
     """``criterion:`` as a mapping. Joints are numbered from 1, as on a robot's drawing."""
 
     name: str
-    gamma: Number = 1.0
+    gamma: Gamma = 1.0
     energy: Literal["signed", "absolute"] | None = None
-    joints: list[Annotated[int, Field(ge=1)]] | None = None
-    critic_joint: Annotated[int, Field(ge=1)] | None = None
+    joints: list[Count] | None = None
+    critic_joint: Count | None = None
 
     @field_validator("name", mode="before")
     @classmethod
@@ -116,13 +113,13 @@ class MethodSpec(_Strict):
     """``method:`` as a mapping: a search strategy, its seed and budget, and PACS's parameters."""
 
     name: str = "pacs"
-    seed: Annotated[int, Field(ge=0)] = 0
-    budget: Annotated[int, Field(ge=1)] | None = None
-    max_iterations: Annotated[int, Field(ge=1)] | None = None
-    ants: Annotated[int, Field(ge=1)] | None = None
-    q0: Annotated[float, Field(ge=0, le=1)] | None = None
-    rho: Annotated[float, Field(ge=0, le=1)] | None = None
-    xi: Annotated[float, Field(ge=0, le=1)] | None = None
+    seed: Annotated[int, Field(ge=0, strict=True)] = 0
+    budget: Count | None = None
+    max_iterations: Count | None = None
+    ants: Count | None = None
+    q0: Share | None = None
+    rho: Share | None = None
+    xi: Share | None = None
 
     @field_validator("name", mode="before")
     @classmethod
@@ -145,8 +142,8 @@ class LimitsSpec(_Strict):
     """Joint limits of an inline robot: deg, deg/s and N m (m, m/s and N for prismatic joints)."""
 
     position: list[Annotated[list[float], _numbers(2)]] | None = None
-    velocity: list[Annotated[float, Field(gt=0)]] | None = None
-    torque: list[Annotated[float, Field(gt=0)]] | None = None
+    velocity: list[Positive] | None = None
+    torque: list[Positive] | None = None
 
 
 class DHRobotSpec(_Strict):
@@ -163,12 +160,12 @@ class DHRobotSpec(_Strict):
     angle_unit: Literal["deg", "rad"]  # required: a DH table of bare numbers is ambiguous otherwise
     rows: list[Annotated[list[float], _numbers(4)]]
     joint_types: list[Literal["revolute", "prismatic"]] | None = None
-    mass: list[Annotated[float, Field(ge=0)]]
+    mass: list[Mass]
     com: list[Vec3]
     inertia: list[Any]
     limits: LimitsSpec | None = None
-    energy_joints: list[Annotated[int, Field(ge=1)]] | None = None
-    critic_joint: Annotated[int, Field(ge=1)] = 2
+    energy_joints: list[Count] | None = None
+    critic_joint: Count = 2
     tool: PoseSpec | None = None
 
 
@@ -185,11 +182,11 @@ class TaskSpec(_Strict):
     robot: str | UrdfRobotSpec | DHRobotSpec
     moves: Annotated[list[MoveSpec], Field(min_length=1)]
     profile: str = "cubic"
-    payload: Annotated[float, Field(ge=0)] = 0.0
+    payload: Mass = 0.0
     tool: PoseSpec | None = None
     configuration: str = "auto"
     criterion: str | CriterionSpec = "index-ed"
-    human: Annotated[list[float], _numbers((3, 4))] | None = None
+    human: Annotated[list[float], BeforeValidator(_human)] | None = None
     search: dict[str, Any]
     method: str | MethodSpec = "pacs"
 

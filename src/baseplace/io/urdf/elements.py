@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ...kernels import bounds
 from ...kernels.chain import FloatArray
 
 if TYPE_CHECKING:  # yourdfpy and lxml are imported where a file is read (yourdfpy pulls in trimesh)
@@ -131,12 +132,23 @@ class ElementReader:
     def __init__(self, source: str) -> None:
         self.source = source
         self.mimics: dict[str, str] = {}  # joint name -> the joint it mimics
+        self.unphysical: list[str] = []  # links whose inertia breaks the triangle inequality
 
     def error(self, where: str, problem: str) -> RobotFileError:
         return RobotFileError(f"{self.source}: {where}: {problem}")
 
     def warn(self, message: str) -> None:
         warnings.warn(RobotFileWarning(f"{self.source}: {message}"), stacklevel=2)
+
+    def warn_unphysical(self) -> None:
+        """One warning for every link read whose inertia no rigid body can have."""
+        if self.unphysical:
+            shown = ", ".join(repr(n) for n in self.unphysical[:4])
+            more = f" and {len(self.unphysical) - 4} more" if len(self.unphysical) > 4 else ""
+            self.warn(
+                f"the inertias of links {shown}{more} break the triangle inequality (I1 <= I2 + I3): "
+                "placeholders? The dynamics use them as given"
+            )
 
     # --- the document ---------------------------------------------------------------------------
 
@@ -208,9 +220,15 @@ class ElementReader:
         node = element.find("origin")
         if node is not None:
             for key in ("xyz", "rpy"):
-                self._floats(node, key, 3, "0 0 0", f"{where} <origin>")
+                values = self._floats(node, key, 3, "0 0 0", f"{where} <origin>")
+                limit = bounds.LENGTH_M if key == "xyz" else np.deg2rad(bounds.ANGLE_DEG)
+                if np.abs(values).max() > limit:
+                    unit = "m" if key == "xyz" else "rad"
+                    raise self.error(f"{where} <origin>", f"{key} beyond +-{limit:g} {unit}")
 
-    def _floats(self, element: Any, attribute: str, count: int, default: str | None, where: str) -> None:
+    def _floats(
+        self, element: Any, attribute: str, count: int, default: str | None, where: str
+    ) -> FloatArray:
         text = element.get(attribute, default)
         if text is None:
             raise self.error(where, f"missing attribute {attribute!r}")
@@ -222,6 +240,7 @@ class ElementReader:
             raise self.error(where, f"{attribute}={text!r}: expected {count} numbers")
         if not np.all(np.isfinite(values)):
             raise self.error(where, f"{attribute}={text!r} must be finite")
+        return values
 
     def _number(self, element: Any, attribute: str, where: str) -> None:
         """An optional single number; infinite is allowed (a limit that is not set)."""
@@ -245,10 +264,17 @@ class ElementReader:
         where = f"link {link.name!r} <inertial>"
         if node.mass is None:
             raise self.error(where, "missing <mass>")
-        mass = float(node.mass)
-        if mass < 0:
-            raise self.error(f"{where} <mass>", f"negative mass {mass}")
+        try:
+            mass = bounds.mass_kg(float(node.mass), "")
+        except ValueError as exc:
+            raise self.error(f"{where} <mass>", str(exc)) from None
         inertia = _matrix(node.inertia, np.zeros((3, 3)))  # None without <inertia>
+        try:
+            bounds.inertia_kg_m2(inertia, "")
+        except ValueError as exc:
+            raise self.error(f"{where} <inertia>", str(exc)) from None
+        if bounds.breaks_triangle_inequality(inertia) and link.name not in self.unphysical:
+            self.unphysical.append(link.name)
         return Inertial(mass, np.zeros(3), inertia).moved(_matrix(node.origin, np.eye(4)))
 
     def joint(self, joint: UrdfJoint, links: dict[str, UrdfLink]) -> Joint:
@@ -265,8 +291,9 @@ class ElementReader:
                 raise self.error(where, f"<{tag}> names unknown link {link!r}")
             ends.append(link)
         axis = _matrix(joint.axis, np.array([1.0, 0.0, 0.0]))
+        axis = axis / max(float(np.abs(axis).max()), 1e-300)  # scaled first: the norm of 1e308s overflows
         norm = float(np.linalg.norm(axis))
-        if kind in MOVABLE and norm < 1e-12:
+        if kind in MOVABLE and norm < 1e-9:
             raise self.error(f"{where} <axis>", "the axis has zero length")
         limit = joint.limit  # None without <limit>; each attribute None when absent
 

@@ -15,6 +15,7 @@ import numpy as np
 from ...kernels.chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from ...kernels.spatial import homogeneous, rot_x
 from ...model.robot import RobotModel
+from ..reading import MAX_URDF_FILE_BYTES, FileReadError, read_bounded_text
 from .elements import ElementReader, Inertial, Joint, RobotFileError
 
 if TYPE_CHECKING:
@@ -106,7 +107,9 @@ def parse_urdf(text: str, *, tip: str | None = None, source: str = "<urdf string
         raise reader.error(f"link {tip!r}", "is not connected to the root link")
     path.reverse()
     name = robot.name or Path(source).stem
-    return _model_from_path(name, path, _Tree(links, children, reader))
+    model = _model_from_path(name, path, _Tree(links, children, reader))
+    reader.warn_unphysical()
+    return model
 
 
 @dataclass(frozen=True)
@@ -117,12 +120,19 @@ class _Tree:
 
     def rigid(self, link: str, frame: FloatArray, path_joint: Joint | None) -> Inertial:
         """Inertial of ``link`` at ``frame`` plus everything hanging from it off the chain (side
-        joints at position zero; floating and planar side joints skipped), in ``frame``'s parent."""
-        total = self.reader.inertial(self.links[link]).moved(frame)
-        for joint in self.children[link]:
-            if joint is path_joint or joint.kind in ("floating", "planar"):
-                continue
-            total = total + self.rigid(joint.child, frame @ joint.origin, None)
+        joints at position zero; floating and planar side joints skipped), in ``frame``'s parent.
+
+        The subtree is walked with a stack, not by recursion: a long chain of fixed links hangs
+        off some robots' tips."""
+        total = Inertial.empty()
+        stack = [(link, frame)]
+        while stack:
+            name, at = stack.pop()
+            total = total + self.reader.inertial(self.links[name]).moved(at)
+            for joint in self.children[name]:
+                if joint is path_joint or joint.kind in ("floating", "planar"):
+                    continue
+                stack.append((joint.child, at @ joint.origin))
         return total
 
 
@@ -199,7 +209,7 @@ def load_urdf(path: str | os.PathLike[str], tip: str | None = None) -> RobotMode
     """Read a URDF file into a robot model (see :func:`parse_urdf`)."""
     source = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RobotFileError(f"{source}: cannot read: {exc}") from None
+        text = read_bounded_text(path, MAX_URDF_FILE_BYTES)
+    except FileReadError as exc:
+        raise RobotFileError(f"{source}: {exc}") from None
     return parse_urdf(text, tip=tip, source=source)

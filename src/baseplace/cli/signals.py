@@ -1,0 +1,85 @@
+"""Ctrl-C (SIGINT) and SIGTERM during a command: raised in the main thread as an exception, so
+that every ``finally`` runs (temporary files removed, a Dask cluster closed) before the exit with
+130 or 143 and one line.
+
+An exception raised inside a callback from compiled code (numba's cache loader calls back into
+Python) is swallowed by that code and printed as "Exception ignored". Such a swallowed signal is
+not lost: it is remembered here, kept off stderr, and raised again at the next progress step
+(:func:`check`) or when the command ends.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+#: Exit status after each signal, as a shell reports a command that it stopped.
+EXIT_STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
+
+
+class Interrupted(KeyboardInterrupt):
+    """A signal asked the command to stop; ``signum`` says which."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+    @property
+    def status(self) -> int:
+        return EXIT_STATUS.get(signal.Signals(self.signum), 130)
+
+    @property
+    def word(self) -> str:
+        return "terminated" if self.signum == signal.SIGTERM else "interrupted"
+
+
+_received: list[int] = []  # the signals received while the handlers are installed
+
+
+def _handle(signum: int, frame: object) -> None:
+    _received.append(signum)
+    raise Interrupted(signum)
+
+
+def check() -> None:
+    """Raise :class:`Interrupted` if a signal came and was swallowed on its way."""
+    if _received and threading.current_thread() is threading.main_thread():
+        raise Interrupted(_received[0])
+
+
+def received() -> int | None:
+    """The first signal received, or None."""
+    return _received[0] if _received else None
+
+
+def _quiet_unraisable(default: Callable[[Any], object]) -> Callable[[Any], object]:
+    def hook(unraisable: Any) -> object:
+        if isinstance(unraisable.exc_value, KeyboardInterrupt):
+            return None  # remembered in _received; raised again by check()
+        return default(unraisable)
+
+    return hook
+
+
+@contextmanager
+def handled(own_process: bool) -> Iterator[None]:
+    """Install the handlers for the block (main thread only). ``own_process``: the block is the
+    program's whole life, so a signal after it (while the interpreter exits) is ignored instead of
+    killing the process with its output already complete."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _received.clear()
+    previous = {s: signal.signal(s, _handle) for s in EXIT_STATUS}
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = _quiet_unraisable(previous_hook)
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, signal.SIG_IGN if own_process else handler)
+        sys.unraisablehook = previous_hook

@@ -1,0 +1,77 @@
+"""SIGINT and SIGTERM at seeded random moments of a run that writes into ``--out``: the run exits
+130 or 143 (or 0, when it finished first) with at most one line and no traceback, ``--out`` holds
+only complete files and no temporary one, and the next run resumes and finishes."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import MINIMAL_TASK
+
+#: Exit status per signal, as a shell reports a process that stopped on it.
+STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
+
+
+def _start(task: Path, out: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "baseplace.cli", "map", str(task), "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _check_complete(out: Path) -> None:
+    """Every file in ``out`` is whole (it parses), and nothing temporary is left."""
+    if not out.exists():
+        return
+    leftovers = [p for p in out.rglob("*") if p.name.endswith(".tmp")]
+    assert not leftovers, leftovers
+    for path in out.rglob("*.json"):
+        json.loads(path.read_text())
+    for path in out.rglob("*.npz"):
+        with np.load(path) as data:
+            for name in data.files:
+                data[name]  # noqa: B018 (reading every array checks the archive)
+
+
+def test_the_first_run_compiles(tmp_path: Path) -> None:
+    """Warm the kernel cache, so that the signals below land in the sweep, not in compilation."""
+    task = tmp_path / "example3.yaml"
+    task.write_text(MINIMAL_TASK)
+    proc = _start(task, tmp_path / "out")
+    _, err = proc.communicate(timeout=600)
+    assert proc.returncode == 0, err
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    task = tmp_path / "example3.yaml"
+    task.write_text(MINIMAL_TASK)
+    out = tmp_path / "out"
+    which = signal.SIGINT if seed % 2 == 0 else signal.SIGTERM
+    for attempt in range(3):  # a signal, the resumed run, a signal again...
+        proc = _start(task, out)
+        time.sleep(float(rng.uniform(0.3, 4.0)))
+        proc.send_signal(which)
+        _, err = proc.communicate(timeout=300)
+        lines = err.splitlines()
+        assert proc.returncode in (0, STATUS[which]), (attempt, proc.returncode, lines)
+        assert len(lines) <= 1 and not any("Traceback" in line for line in lines), lines
+        if proc.returncode:
+            word = "interrupted" if which == signal.SIGINT else "terminated"
+            assert lines == [f"baseplace: error: {word}"], lines
+        _check_complete(out)
+    final = _start(task, out)
+    _, err = final.communicate(timeout=600)
+    assert final.returncode == 0, err
+    _check_complete(out)
+    assert (out / "map.npz").is_file() and not (out / "map.sweep").exists()
