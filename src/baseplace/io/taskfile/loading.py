@@ -136,6 +136,8 @@ def parse_task_text(text: str, name: str = "<text>", folder: str | Path = ".") -
     TaskFileError
         As :func:`load_task_file` does, for everything after reading the file.
     """
+    if len(text) > MAX_TASK_FILE_BYTES:
+        raise TaskFileError(name, "", f"is more than the {MAX_TASK_FILE_BYTES:,} characters read")
     try:
         _check_size(text)
         document = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
