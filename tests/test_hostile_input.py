@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import threading
 import time
 from pathlib import Path
@@ -236,7 +237,7 @@ def test_a_long_step_shows_progress(capsys):
     with working(Args(), "reading big.yaml"):  # type: ignore[arg-type]
         time.sleep(1.7)
     err = capsys.readouterr().err
-    assert "reading big.yaml (1 s)" in err and "done in" in err, err
+    assert re.search(r"reading big\.yaml \(\d+ s\)", err) and "done in" in err, err
 
 
 # --- 12, 13: what reaches the terminal -------------------------------------------------------

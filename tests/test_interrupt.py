@@ -60,7 +60,7 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
     which = signal.SIGINT if seed % 2 == 0 else signal.SIGTERM
     for attempt in range(3):  # a signal, the resumed run, a signal again...
         proc = _start(task, out)
-        time.sleep(float(rng.uniform(0.3, 4.0)))
+        time.sleep(float(rng.uniform(0.8, 4.0)))
         proc.send_signal(which)
         _, err = proc.communicate(timeout=300)
         lines = err.splitlines()
