@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import baseplace as bp
-from baseplace.evaluate import Evaluation, evaluate
+from baseplace.evaluate import evaluate
+from baseplace.evaluation import Evaluation
 from baseplace.kernels.chain import replace_arrays
 from baseplace.kernels.symmetry import turns_about_base_vertical
 from baseplace.search import SearchSpace

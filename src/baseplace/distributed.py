@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .evaluate import Evaluation, chunk_bases, evaluate
+from .evaluate import chunk_bases, evaluate
+from .evaluation import Evaluation
 from .kernels.chain import FloatArray
 from .model.robot import RobotModel
 from .model.task import Criterion, Task

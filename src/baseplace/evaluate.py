@@ -9,13 +9,14 @@ inverse kinematics, trajectory sampling, inverse dynamics and the criteria as wh
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .cell_check import CellCheck
+from .evaluation import Evaluation
 from .kernels.chain import Chain, FloatArray
 from .kernels.compiled import map_on_threads
 from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
@@ -38,7 +39,7 @@ CHUNK_SAMPLES = 270_336
 
 # the codes as plain ints in the batched code: numpy compares an array with an IntEnum member
 # five times slower than with an int, which a small batch (a PACS step) notices
-_FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE = (
+_FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE, _FOOTPRINT, _COLLISION = (
     int(code)
     for code in (
         Reason.FEASIBLE,
@@ -46,6 +47,8 @@ _FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE = (
         Reason.VELOCITY_LIMIT,
         Reason.TORQUE_LIMIT,
         Reason.NOT_FINITE,
+        Reason.FOOTPRINT,
+        Reason.COLLISION,
     )
 )
 
@@ -65,117 +68,6 @@ def chunk_bases(robot: RobotModel, task: Task) -> int:
     """
     per_base = len(robot.ik.labels) * QUADRATURE_NODES[task.profile] * (len(breakpoints(task.profile)) - 1)
     return max(1, CHUNK_SAMPLES // per_base)
-
-
-@dataclass(frozen=True, eq=False)
-class Evaluation:
-    """Every criterion of a task at ``N`` bases, for the configuration kept at each base.
-
-    Arrays are NaN (criteria) or +inf (``cost``) where a base is infeasible. Joint axes are the
-    robot's joints, zero-based.
-
-    Attributes
-    ----------
-    bases : ndarray, shape (N, 3) or (N, 4)
-        ``x, y, z`` [m] (and ``yaw`` [rad]) of each base.
-    criterion : Criterion
-        The criterion ``cost`` follows and ``auto`` chose configurations by.
-    cost : ndarray, shape (N,)
-    feasible : ndarray of bool, shape (N,)
-    reason : ndarray of int, shape (N,)
-        :class:`~baseplace.kernels.reasons.Reason` codes; for an infeasible base, the furthest
-        check any configuration reached.
-    limit_joint : ndarray of int, shape (N,)
-        For a speed or torque limit, the joint that breaks it most; for a position limit, the first
-        joint that leaves its range (-1 otherwise).
-    limit_ratio : ndarray, shape (N,)
-        Needed over rated speed or torque for ``limit_joint`` (NaN otherwise).
-    configuration : ndarray of int, shape (N,)
-        Index into ``labels`` of the configuration kept (-1 if none is feasible).
-    labels : tuple of str
-    move_work_j : ndarray, shape (N, M, n)
-        Signed work of every joint in every move [J].
-    joint_energy_j : ndarray, shape (N, n)
-        Per-joint energy of the cycle: sum over moves of |signed work| (or of the absolute work
-        with ``energy="absolute"``) [J].
-    energy_j : ndarray, shape (N,)
-        Sum of ``joint_energy_j`` over the energy joints, Eq. (5) [J].
-    index_ed : ndarray, shape (N,)
-        Euclidean norm of ``joint_energy_j`` over the energy joints [J].
-    absolute_work_j : ndarray, shape (N,)
-        Sum over the energy joints and moves of ``int |tau qd| dt`` [J].
-    peak_torque_nm : ndarray, shape (N, n)
-        Peak |torque| of every joint over the cycle [N m].
-    peak_rate : ndarray, shape (N, n)
-        Peak |joint rate| over the cycle [rad/s].
-    critic_torque_nm : ndarray, shape (N,)
-        Peak |torque| of the critic joint [N m].
-    pacs_t : ndarray, shape (N,)
-        ``energy_j * critic_torque_nm ** gamma`` with the criterion's gamma.
-    q_start : ndarray, shape (N, M, n)
-        Joint positions at the start of each move [rad], for plots and reports.
-    q_goal : ndarray, shape (N, M, n)
-        Joint positions at the goal of each move [rad].
-    energy_joints : tuple of int
-    critic_joint : int
-    """
-
-    bases: FloatArray
-    criterion: Criterion
-    cost: FloatArray
-    feasible: NDArray[np.bool_]
-    reason: NDArray[np.int64]
-    limit_joint: NDArray[np.int64]
-    limit_ratio: FloatArray
-    configuration: NDArray[np.int64]
-    labels: tuple[str, ...]
-    move_work_j: FloatArray
-    joint_energy_j: FloatArray
-    energy_j: FloatArray
-    index_ed: FloatArray
-    absolute_work_j: FloatArray
-    peak_torque_nm: FloatArray
-    peak_rate: FloatArray
-    critic_torque_nm: FloatArray
-    pacs_t: FloatArray
-    q_start: FloatArray
-    q_goal: FloatArray
-    energy_joints: tuple[int, ...]
-    critic_joint: int
-
-    def __len__(self) -> int:
-        return len(self.cost)
-
-    @classmethod
-    def concatenate(cls, parts: list[Evaluation]) -> Evaluation:
-        """One evaluation from evaluations of consecutive chunks of bases (same task and robot)."""
-        if not parts:
-            raise ValueError("nothing to concatenate")
-        first = parts[0]
-        for p in parts[1:]:
-            if p.labels != first.labels or p.criterion != first.criterion:
-                raise ValueError("evaluations of different tasks or criteria cannot be joined")
-        arrays: dict[str, Any] = {
-            f.name: np.concatenate([getattr(p, f.name) for p in parts])
-            for f in fields(cls)
-            if isinstance(getattr(first, f.name), np.ndarray)
-        }
-        return replace(first, **arrays)
-
-    def reason_text(self, i: int, joint_names: tuple[str, ...] | None = None) -> str:
-        """Why base ``i`` is infeasible, in one sentence ("feasible" when it is not)."""
-        reason = Reason(int(self.reason[i]))
-        j = int(self.limit_joint[i])
-        name = (joint_names[j] if joint_names else f"joint {j + 1}") if j >= 0 else ""
-        if reason == Reason.POSITION_LIMIT and j >= 0:
-            return f"{name} would leave its position range"
-        if reason in (Reason.VELOCITY_LIMIT, Reason.TORQUE_LIMIT) and j >= 0:
-            what = "speed" if reason == Reason.VELOCITY_LIMIT else "torque"
-            ratio = float(self.limit_ratio[i])
-            if ratio < 10:
-                return f"{name} would need {100.0 * (ratio - 1.0):.0f}% more than its rated {what}"
-            return f"{name} would need {ratio:.3g} times its rated {what}"
-        return reason.text
 
 
 def evaluate(
@@ -258,6 +150,17 @@ class _Setup:
         return configurations(self.robot, self.task)
 
     @cached_property
+    def cell_check(self) -> CellCheck | None:
+        if self.task.cell is None:
+            return None
+        durations = np.array([m.duration_s for m in self.task.moves])
+        return CellCheck(self.robot, self.task.cell, self.task.profile, durations)
+
+    @property
+    def geometry_names(self) -> tuple[str, ...]:
+        return () if self.cell_check is None else self.cell_check.names
+
+    @cached_property
     def yaw_symmetric(self) -> bool:
         return turns_about_base_vertical(self.robot.chain)
 
@@ -298,6 +201,7 @@ class _Setup:
             labels=self.labels,
             energy_joints=self.energy_joints,
             critic_joint=self.critic_joint,
+            geometry_names=self.geometry_names,
             **fields,
         )
 
@@ -306,6 +210,11 @@ class _Setup:
         robot, task = self.robot, self.task
         n_bases = len(bases)
         q_ends, reason, range_joint = self._ik(bases)  # (N, 2M, k, n), (N, k), (N, k)
+        check = self.cell_check
+        pedestal = np.full(n_bases, -1) if check is None else check.pedestal(bases)
+        on_zone = pedestal >= 0
+        q_ends[on_zone] = np.nan  # no dynamics for a base that cannot stand there
+        reason = np.where(on_zone[:, None], _FOOTPRINT, reason)
         q_start, q_goal = q_ends[:, 0::2], q_ends[:, 1::2]  # (N, M, k, n)
         delta = q_goal - q_start
         delta = np.where(robot.unlimited, wrap_angle(delta), delta)  # unlimited joints: short way
@@ -342,6 +251,8 @@ class _Setup:
         ):
             reason = np.where((reason == _FEASIBLE) & failed, code, reason)
         masked = np.where(reason == _FEASIBLE, cost, np.inf)
+        contacts = self._check_cycles(bases, q_start, delta, reason, masked)
+        contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
         choice, any_ok = _choose_configuration(masked, reason, speed_ratio, torque_ratio)
         rows = np.arange(n_bases)
 
@@ -380,7 +291,49 @@ class _Setup:
             "pacs_t": nan_where_bad(pacs_t[rows, choice]),
             "q_start": nan_where_bad(q_start[rows, :, choice]),
             "q_goal": nan_where_bad(q_goal[rows, :, choice]),
+            **{name: values[rows, choice] for name, values in contacts.items()},
         }
+        return out
+
+    def _check_cycles(
+        self,
+        bases: FloatArray,
+        q_start: FloatArray,
+        delta: FloatArray,
+        reason: NDArray[np.int64],
+        masked: FloatArray,
+    ) -> dict[str, np.ndarray]:
+        """Check the cycles of the feasible configurations against the cell, cheapest first, until
+        each base has one free of contact; a configuration in contact gets the collision reason
+        and an infinite cost (``reason`` and ``masked``, (N, k), change in place). Returns the
+        contact arrays of :class:`Evaluation` per configuration, (N, k) each."""
+        n_bases, k = masked.shape
+        out: dict[str, np.ndarray] = {
+            "clearance_m": np.full((n_bases, k), np.nan),
+            "contact_link": np.full((n_bases, k), -1, dtype=np.int64),
+            "contact_with": np.full((n_bases, k), -1, dtype=np.int64),
+            "contact_move": np.full((n_bases, k), -1, dtype=np.int64),
+            "contact_time_s": np.full((n_bases, k), np.nan),
+        }
+        check = self.cell_check
+        if check is None or not check.checks_cycle:
+            return out
+        order = np.argsort(masked, axis=1, kind="stable")
+        pending: NDArray[np.bool_] = np.asarray(np.isfinite(masked).any(axis=1))
+        for rank in range(k):
+            config = order[:, rank]
+            todo = np.flatnonzero(pending & np.isfinite(masked[np.arange(n_bases), config]))
+            if not len(todo):
+                break
+            c = config[todo]
+            found = check.cycles(bases[todo], q_start[todo, :, c], delta[todo, :, c])
+            for name, values in zip(
+                out, (found.distance_m, found.link, found.other, found.move, found.time_s), strict=True
+            ):
+                out[name][todo, c] = values
+            reason[todo[found.hit], c[found.hit]] = _COLLISION
+            masked[todo[found.hit], c[found.hit]] = np.inf
+            pending[todo[~found.hit]] = False
         return out
 
     def _move_criteria(

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .evaluate import Evaluation
+from .evaluation import Evaluation
 from .model.robot import RobotModel
 from .search import SearchResult
 

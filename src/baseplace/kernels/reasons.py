@@ -6,7 +6,11 @@ from enum import IntEnum
 
 
 class Reason(IntEnum):
-    """Feasibility codes, in the order a base is checked (the first failure is reported)."""
+    """Feasibility codes. A base is checked in the order footprint, reach, IK, position, speed,
+    torque, collision (the first failure is reported); the codes keep their values across
+    versions, so the two added with cells come last. A larger code is a check further on (the
+    footprint, which holds for every configuration of a base, is never compared), except
+    ``NOT_FINITE``."""
 
     FEASIBLE = 0
     UNREACHABLE = 1  # a task point is outside the arm's reach
@@ -15,6 +19,8 @@ class Reason(IntEnum):
     VELOCITY_LIMIT = 4  # the move needs more than a joint's rated speed
     TORQUE_LIMIT = 5  # the move needs more than a joint's rated torque
     NOT_FINITE = 6  # the computation produced NaN or inf (bad input)
+    FOOTPRINT = 7  # the pedestal stands in a keep-out zone or an obstacle
+    COLLISION = 8  # a link comes too close to an obstacle, the floor or the arm itself
 
     @property
     def text(self) -> str:
@@ -29,4 +35,6 @@ _TEXT = {
     Reason.VELOCITY_LIMIT: "a joint would exceed its rated speed",
     Reason.TORQUE_LIMIT: "a joint would exceed its rated torque",
     Reason.NOT_FINITE: "a base coordinate or a result is not a finite number",
+    Reason.FOOTPRINT: "the pedestal stands in a keep-out zone or an obstacle",
+    Reason.COLLISION: "a link hits an obstacle, the floor or the arm itself",
 }

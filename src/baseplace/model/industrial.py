@@ -74,6 +74,7 @@ import numpy as np
 from ..kernels.chain import replace_arrays
 from ..kernels.dh import STANDARD, chain_from_dh
 from ..kernels.spatial import rot_x, rpy_to_matrix
+from .collision import skeleton
 from .ik_closed import URIK, SphericalWristIK
 from .robot import RobotModel
 
@@ -283,7 +284,31 @@ def puma560() -> RobotModel:
             "ranges Wang & Chen 1991 and motor armature G^2 Jm (mdl_puma560.m); no friction; torque "
             "and speed not rated (inf)"
         ),
+        collision=skeleton(
+            chain, _PUMA_RADII, ("base", *(f"link{i + 1}" for i in range(6))), _CAPSULE_SOURCE
+        ),
     )
+
+
+#: Collision capsules (:func:`~baseplace.model.collision.skeleton`) of the built-ins: one radius per
+#: body, base first [m]. Half the outer diameters of the joint housings and tubes as UR's and
+#: Unimation's product drawings show them, rounded up by a few millimetres: an estimate that
+#: covers the real arm, not the arm's CAD. The UR skeleton runs along the DH offsets, so the
+#: sideways offset of the real UR (the d4 of the table) lies in the forearm's frame.
+UR_LINK_NAMES = (
+    "base_link",
+    "shoulder_link",
+    "upper_arm_link",
+    "forearm_link",
+    "wrist_1_link",
+    "wrist_2_link",
+    "wrist_3_link",
+)
+_UR5E_RADII = (0.08, 0.08, 0.065, 0.055, 0.05, 0.05, 0.045)
+_UR10E_RADII = (0.1, 0.1, 0.08, 0.065, 0.055, 0.055, 0.05)
+_PUMA_RADII = (0.12, 0.12, 0.1, 0.07, 0.06, 0.05, 0.04)
+_PUMA_LINK_NAMES = ("base", "link1", "link2", "link3", "link4", "link5", "link6")
+_CAPSULE_SOURCE = "capsules along the DH links, radii estimated from the maker's drawings (industrial.py)"
 
 
 def _universal_robot(
@@ -295,6 +320,7 @@ def _universal_robot(
     tensor: tuple[tuple[float, ...], ...],
     speed_deg: tuple[float, ...],
     effort: tuple[float, ...],
+    radii: tuple[float, ...],
 ) -> RobotModel:
     rows = [(d[i], 0.0, a[i], _UR_ALPHA[i]) for i in range(6)]
     com, inertia = description_inertials(a, cog, _UR_DESCRIPTION_RPY, tensor)
@@ -318,6 +344,7 @@ def _universal_robot(
         critic_joint=1,
         ik=URIK(d1=d[0], a2=a[1], a3=a[2], d4=d[3], d5=d[4], d6=d[5]),
         source=_UR_SOURCE,
+        collision=skeleton(chain, radii, UR_LINK_NAMES, _CAPSULE_SOURCE),
     )
 
 
@@ -337,6 +364,7 @@ def ur5e() -> RobotModel:
         _UR5E_TENSOR,
         speed_deg=_UR5E_SPEED_DEG,
         effort=_UR5E_EFFORT,
+        radii=_UR5E_RADII,
     )
 
 
@@ -356,4 +384,5 @@ def ur10e() -> RobotModel:
         _UR10E_TENSOR,
         speed_deg=_UR10E_SPEED_DEG,
         effort=_UR10E_EFFORT,
+        radii=_UR10E_RADII,
     )

@@ -5,11 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..kernels.dh import MODIFIED, chain_from_dh
+from .collision import skeleton
 from .ik import WristPointIK
 from .robot import RobotModel
 
 LINK_LENGTH_M = 1.0
 LINK_MASS_KG = 10.0
+#: Radius of the capsules around the arm's bars, for collisions in a cell [m].
+BAR_RADIUS_M = 0.05
 
 
 def paper_arm() -> RobotModel:
@@ -55,5 +58,11 @@ def paper_arm() -> RobotModel:
         source=(
             "E. F. Cárdenas Correa and M. S. Dutra, 'Manipulator base placement solved with heuristic "
             "search', Table 1 and Sec. 3, with the conventions of docs/conventions.md"
+        ),
+        collision=skeleton(
+            chain,
+            BAR_RADIUS_M,
+            ("column", "turret", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3"),
+            f"capsules of {BAR_RADIUS_M} m around the bars",
         ),
     )

@@ -13,6 +13,7 @@ from ..kernels.chain import REVOLUTE, Chain, FloatArray, replace_arrays
 from ..kernels.dynamics import inverse_dynamics
 from ..kernels.kinematics import Kinematics, forward_kinematics
 from ..kernels.reasons import Reason
+from .collision import DEFAULT_LINK_RADIUS_M, Capsules, skeleton
 from .ik import IKSolver, fit_position_limits, is_pose
 from .ik_numeric import NumericIK
 from .ik_recognise import recognise_closed_form
@@ -68,6 +69,9 @@ class RobotModel:
         :class:`~baseplace.model.ik_numeric.NumericIK` inside ``position_limits``.
     source : str
         Where the parameters come from.
+    collision : Capsules
+        Collision geometry; when not given, the chain's skeleton of
+        :data:`~baseplace.model.collision.DEFAULT_LINK_RADIUS_M` capsules.
     """
 
     name: str
@@ -80,6 +84,7 @@ class RobotModel:
     critic_joint: int = 1
     ik: IKSolver = cast(IKSolver, None)  # None: found from the chain (see __post_init__)
     source: str = ""
+    collision: Capsules = cast(Capsules, None)  # None: the chain's skeleton (see __post_init__)
 
     def __post_init__(self) -> None:
         n = self.chain.n_joints
@@ -119,6 +124,14 @@ class RobotModel:
         ):
             for j, value in enumerate(ratings):
                 bounds.rating(value, f"{self.name}: {what}[{j}]", unit)
+        if self.collision is None:
+            names = ("base", *(f"link{i + 1}" for i in range(n)))
+            source = f"capsules of {DEFAULT_LINK_RADIUS_M} m along the links (no geometry stated)"
+            object.__setattr__(self, "collision", skeleton(self.chain, DEFAULT_LINK_RADIUS_M, names, source))
+        if len(self.collision.body_names) != n + 1:
+            raise ValueError(
+                f"{self.name}: collision geometry names {len(self.collision.body_names)} bodies, not {n + 1}"
+            )
         if self.ik is None:  # the built-ins' closed form if the geometry has one, else numeric
             solver = recognise_closed_form(self.chain) or NumericIK.for_chain(
                 self.chain, self.position_limits

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..kernels import bounds
 from ..kernels.criteria import pacs_t_cost
+from .cell import Cell
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
 CRITERIA = ("index-ed", "energy", "pacs-t", "absolute-work", "peak-torque")
@@ -84,12 +85,16 @@ class Task:
     configuration : str
         ``"auto"`` (cheapest feasible by the active criterion) or a configuration label kept for
         the whole cycle.
+    cell : Cell, optional
+        Obstacles, floor and keep-out zones; None: the arm alone (not even checked against
+        itself).
     """
 
     moves: tuple[Move, ...]
     profile: str = "cubic"
     payload_kg: float = 0.0
     configuration: str = "auto"
+    cell: Cell | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "moves", tuple(self.moves))

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..evaluate import Evaluation
+from ..evaluation import Evaluation
 from ..kernels.trajectories import sample_trajectory
 from ..model.robot import RobotModel
 from ..model.task import Criterion, Move, Task

@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..evaluate import Evaluation, evaluate
+from ..evaluate import evaluate
+from ..evaluation import Evaluation
 from ..model.robot import RobotModel
 from ..model.task import Criterion, Task
 from ..search import SearchSpace

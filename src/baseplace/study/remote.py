@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from ..distributed import TASK_CHUNKS, dask_objective, evaluate_on_dask
-from ..evaluate import Evaluation, chunk_bases, evaluate
+from ..evaluate import chunk_bases, evaluate
+from ..evaluation import Evaluation
 from ..model.robot import RobotModel
 from ..model.task import Criterion, Task
 from ..search import SearchSpace

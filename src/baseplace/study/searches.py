@@ -10,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from ..evaluate import Evaluation, make_objective
+from ..evaluate import make_objective
+from ..evaluation import Evaluation
 from ..model.task import Criterion
 from ..search import METHODS, ParameterError, SearchResult, SearchSpace, method
 from ..search.objective import sanitize_costs

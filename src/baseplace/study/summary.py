@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..evaluate import Evaluation
+from ..evaluation import Evaluation
 from ..model.task import Criterion
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..evaluate import Evaluation
+from ..evaluation import Evaluation
 from ..model.task import Criterion
 from .checks import DEFAULT_MAX_GRID
 from .cost_maps import CostMaps, cost_maps

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ... import reports, study
-from ...evaluate import Evaluation
+from ...evaluation import Evaluation
 from ...search import METHODS
 from .figures import solve_figures
 from .shared import (

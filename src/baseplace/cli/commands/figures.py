@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import reports, study
-from ...evaluate import Evaluation
+from ...evaluation import Evaluation
 from ...io.taskfile import TaskFile
 from ...model.task import Criterion
 from ...search import SearchResult

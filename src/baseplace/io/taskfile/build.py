@@ -23,6 +23,7 @@ from ...model.robot import RobotModel
 from ...model.task import Criterion, Move, Task
 from ...search.space import SearchSpace, parse_range
 from ...study import PlacementProblem
+from .cell import build_cell
 from .errors import TaskFileError, describe_value
 from .schema import (
     PARAMETER_KEYS,
@@ -157,8 +158,13 @@ def build_task_file(spec: TaskSpec, name: str, folder: Path) -> TaskFile:
             f"unknown configuration {spec.configuration!r} for {robot.name}: "
             f"expected auto or one of {', '.join(labels)}",
         )
+    cell = None if spec.cell is None else build_cell(spec.cell, name, folder)
     task = Task(
-        moves=tuple(moves), profile=spec.profile, payload_kg=spec.payload, configuration=spec.configuration
+        moves=tuple(moves),
+        profile=spec.profile,
+        payload_kg=spec.payload,
+        configuration=spec.configuration,
+        cell=cell,
     )
     criterion = _build_criterion(spec.criterion, robot, name)
     space = _build_space(spec.search, name)

@@ -176,6 +176,69 @@ class UrdfRobotSpec(_Strict):
     tip: str | None = None
 
 
+def _size(value: Any, what: str) -> float:
+    """A solid's dimension: a positive length [m]."""
+    length = bounds.length_m(value, what)
+    if not length > 0:
+        raise ValueError(f"expected a positive size [m], got {bounds.number_text(length)}")
+    return length
+
+
+Size = Annotated[float, _checked(_size)]
+
+
+class CylinderSpec(_Strict):
+    radius: Size
+    length: Size
+
+
+class SolidSpec(_Strict):
+    """An obstacle or keep-out zone: one of ``box`` (full side lengths), ``cylinder`` (axis along
+    its local z), ``sphere`` (radius) or ``mesh`` (a file relative to the task file, with
+    ``scale``), placed by its centre ``position`` [m] (a mesh by its own origin) and ``rpy_deg``."""
+
+    name: str
+    box: Annotated[list[float], _numbers(3, _size)] | None = None
+    cylinder: CylinderSpec | None = None
+    sphere: Size | None = None
+    mesh: str | None = None
+    scale: Size | None = None
+    position: Vec3
+    rpy_deg: Angles3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> SolidSpec:
+        given = [k for k in ("box", "cylinder", "sphere", "mesh") if getattr(self, k) is not None]
+        if len(given) != 1:
+            found = ", ".join(given) if given else "none"
+            raise ValueError(f"give exactly one shape of box, cylinder, sphere or mesh (found {found})")
+        if self.scale is not None and self.mesh is None:
+            raise ValueError("scale applies to a mesh only")
+        return self
+
+
+class FootprintSpec(_Strict):
+    radius: Annotated[float, _checked(lambda v, what: bounds.within(v, what, 0.0, 100.0, "m"))]
+
+
+class SelfCollisionSpec(_Strict):
+    """Link pairs to leave out of, or to add to, the automatic choice of pairs checked."""
+
+    ignore: list[Annotated[list[str], Field(min_length=2, max_length=2)]] = Field(default_factory=list)
+    check: list[Annotated[list[str], Field(min_length=2, max_length=2)]] = Field(default_factory=list)
+
+
+class CellSpec(_Strict):
+    """``cell:``: what surrounds the robot (see :class:`baseplace.model.cell.Cell`)."""
+
+    floor: Annotated[float, _checked(bounds.length_m)] | None = None
+    clearance: Annotated[float, _checked(lambda v, what: bounds.within(v, what, 0.0, 1.0, "m"))] = 0.0
+    obstacles: list[SolidSpec] = Field(default_factory=list)
+    keep_out: list[SolidSpec] = Field(default_factory=list)
+    base_footprint: FootprintSpec | None = None
+    self_collision: bool | SelfCollisionSpec = True
+
+
 class TaskSpec(_Strict):
     """The whole document."""
 
@@ -189,6 +252,7 @@ class TaskSpec(_Strict):
     human: Annotated[list[float], BeforeValidator(_human)] | None = None
     search: dict[str, Any]
     method: str | MethodSpec = "pacs"
+    cell: CellSpec | None = None
 
     @field_validator("robot", mode="before")
     @classmethod
@@ -239,4 +303,9 @@ SPEC_MODELS: tuple[type[BaseModel], ...] = (
     DHRobotSpec,
     UrdfRobotSpec,
     LimitsSpec,
+    CellSpec,
+    SolidSpec,
+    CylinderSpec,
+    FootprintSpec,
+    SelfCollisionSpec,
 )

@@ -45,6 +45,7 @@ import numpy as np
 
 from ...kernels import bounds
 from ...kernels.chain import FloatArray
+from .collision import CollisionElement, read_collisions
 
 if TYPE_CHECKING:  # yourdfpy and lxml are imported where a file is read (yourdfpy pulls in trimesh)
     from yourdfpy import Joint as UrdfJoint
@@ -133,6 +134,7 @@ class ElementReader:
         self.source = source
         self.mimics: dict[str, str] = {}  # joint name -> the joint it mimics
         self.unphysical: list[str] = []  # links whose inertia breaks the triangle inequality
+        self.collisions: dict[str, list[CollisionElement]] = {}  # link name -> its <collision>s
 
     def error(self, where: str, problem: str) -> RobotFileError:
         return RobotFileError(f"{self.source}: {where}: {problem}")
@@ -171,6 +173,7 @@ class ElementReader:
             for joint in root.findall("joint")
             if joint.find("mimic") is not None
         }
+        self.collisions = read_collisions(root, self._floats, self.warn)
         etree.strip_elements(root, *IGNORED, with_tail=False)
         if root.get("name") is None:
             root.set("name", "")  # yourdfpy requires one; the reader names the model after the file

@@ -14,8 +14,10 @@ import numpy as np
 
 from ...kernels.chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from ...kernels.spatial import homogeneous, rot_x
+from ...model.collision import DEFAULT_LINK_RADIUS_M, Capsules, skeleton
 from ...model.robot import RobotModel
 from ..reading import MAX_URDF_FILE_BYTES, FileReadError, read_bounded_text
+from .collision import Capsule, link_capsules
 from .elements import ElementReader, Inertial, Joint, RobotFileError
 
 if TYPE_CHECKING:
@@ -38,7 +40,9 @@ def axis_to_z(axis: FloatArray) -> FloatArray:
     return np.asarray(np.eye(3) + skew + skew @ skew / (1.0 + cos), dtype=np.float64)
 
 
-def parse_urdf(text: str, *, tip: str | None = None, source: str = "<urdf string>") -> RobotModel:
+def parse_urdf(
+    text: str, *, tip: str | None = None, source: str = "<urdf string>", folder: Path | None = None
+) -> RobotModel:
     """Build a robot model from URDF text.
 
     Parameters
@@ -49,6 +53,8 @@ def parse_urdf(text: str, *, tip: str | None = None, source: str = "<urdf string
         Link the chain ends at; by default the only leaf link.
     source : str
         Name of the document in error messages and in ``RobotModel.source``.
+    folder : Path, optional
+        Where the document's mesh files are relative to (see :mod:`.collision`).
 
     Raises
     ------
@@ -107,7 +113,7 @@ def parse_urdf(text: str, *, tip: str | None = None, source: str = "<urdf string
         raise reader.error(f"link {tip!r}", "is not connected to the root link")
     path.reverse()
     name = robot.name or Path(source).stem
-    model = _model_from_path(name, path, _Tree(links, children, reader))
+    model = _model_from_path(name, path, _Tree(links, children, reader, folder), roots[0])
     reader.warn_unphysical()
     return model
 
@@ -117,28 +123,45 @@ class _Tree:
     links: dict[str, UrdfLink]
     children: dict[str, list[Joint]]
     reader: ElementReader
+    folder: Path | None
 
-    def rigid(self, link: str, frame: FloatArray, path_joint: Joint | None) -> Inertial:
-        """Inertial of ``link`` at ``frame`` plus everything hanging from it off the chain (side
-        joints at position zero; floating and planar side joints skipped), in ``frame``'s parent.
-
-        The subtree is walked with a stack, not by recursion: a long chain of fixed links hangs
-        off some robots' tips."""
-        total = Inertial.empty()
-        stack = [(link, frame)]
+    def _rigid_links(
+        self, link: str, frame: FloatArray, path_joint: Joint | None
+    ) -> list[tuple[str, FloatArray]]:
+        """``link`` and everything hanging from it off the chain, each at its frame in ``frame``'s
+        parent (side joints at position zero; floating and planar side joints skipped). A stack,
+        not recursion: a long chain of fixed links hangs off some robots' tips."""
+        found, stack = [], [(link, frame)]
         while stack:
             name, at = stack.pop()
-            total = total + self.reader.inertial(self.links[name]).moved(at)
+            found.append((name, at))
             for joint in self.children[name]:
                 if joint is path_joint or joint.kind in ("floating", "planar"):
                     continue
                 stack.append((joint.child, at @ joint.origin))
+        return found
+
+    def capsules(self, link: str, frame: FloatArray, path_joint: Joint | None) -> list[Capsule]:
+        """Collision capsules of what :meth:`rigid` gathers, in ``frame``'s parent."""
+        out: list[Capsule] = []
+        for name, at in self._rigid_links(link, frame, path_joint):
+            elements = self.reader.collisions.get(name, [])
+            out += link_capsules(elements, name, at, self.folder, self.reader.warn)
+        return out
+
+    def rigid(self, link: str, frame: FloatArray, path_joint: Joint | None) -> Inertial:
+        """Inertial of what :meth:`_rigid_links` gathers, in ``frame``'s parent."""
+        total = Inertial.empty()
+        for name, at in self._rigid_links(link, frame, path_joint):
+            total = total + self.reader.inertial(self.links[name]).moved(at)
         return total
 
 
-def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
+def _model_from_path(name: str, path: list[Joint], tree: _Tree, root: str) -> RobotModel:
     reader = tree.reader
     rotations, translations, types, bodies, names = [], [], [], [], []
+    body_links = [root]
+    shapes: list[list[Capsule]] = [tree.capsules(root, np.eye(4), path[0] if path else None)]
     limits, velocity, effort = [], [], []
     fixed = np.eye(4)  # current link in the current body's URDF link frame
     turn = np.eye(3)  # Ra of the current body (identity for the base)
@@ -153,6 +176,7 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
             fixed = fixed @ joint.origin
             if body is not None:
                 body = body + tree.rigid(joint.child, fixed, next_joint)
+            shapes[-1] += tree.capsules(joint.child, fixed, next_joint)
             continue
         if joint.mimic is not None:
             raise reader.error(
@@ -172,10 +196,14 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
         effort.append(joint.effort)
         if body is not None:
             bodies.append(body.turned(turn))
+        shapes[-1] = _turned(shapes[-1], turn)
+        shapes.append(tree.capsules(joint.child, np.eye(4), next_joint))
+        body_links.append(joint.child)
         body, fixed, turn = tree.rigid(joint.child, np.eye(4), next_joint), np.eye(4), axis_turn
     if body is None:
         raise reader.error("<robot>", "no revolute, continuous or prismatic joint on the chain")
     bodies.append(body.turned(turn))
+    shapes[-1] = _turned(shapes[-1], turn)
     tool = homogeneous(turn.T, np.zeros(3)) @ fixed
     chain = Chain(
         joint_rotation=np.array(rotations),
@@ -202,7 +230,41 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree) -> RobotModel:
         torque_limits=np.array(effort, dtype=float),
         critic_joint=1 if len(names) > 1 else 0,
         source=f"URDF {reader.source}",
+        collision=_capsules(chain, shapes, tuple(body_links), reader),
     )
+
+
+def _turned(capsules: list[Capsule], turn: FloatArray) -> list[Capsule]:
+    """Capsules in a body's URDF link frame, in the body's frame (turned so its joint axis is z)."""
+    return [(turn.T @ a, turn.T @ b, r) for a, b, r in capsules]
+
+
+def _capsules(
+    chain: Chain, shapes: list[list[Capsule]], names: tuple[str, ...], reader: ElementReader
+) -> Capsules:
+    """The chain's collision capsules: each body's own, or its skeleton where it has none."""
+    default = skeleton(chain, DEFAULT_LINK_RADIUS_M, names, "")
+    body, a, b, radius = [], [], [], []
+    bare = []
+    for i, found in enumerate(shapes):
+        if not found:
+            bare.append(names[i])
+            found = [
+                (default.a[c], default.b[c], float(default.radius[c]))
+                for c in np.flatnonzero(default.body == i)
+            ]
+        for end_a, end_b, r in found:
+            body.append(i)
+            a.append(end_a)
+            b.append(end_b)
+            radius.append(r)
+    if bare and len(bare) < len(shapes):
+        reader.warn(
+            f"no <collision> geometry on {', '.join(bare)}: "
+            f"{DEFAULT_LINK_RADIUS_M} m capsules along the chain instead"
+        )
+    source = "capsules around the URDF's <collision> elements" if len(bare) < len(shapes) else default.source
+    return Capsules(np.array(body), np.array(a), np.array(b), np.array(radius), names, source)
 
 
 def load_urdf(path: str | os.PathLike[str], tip: str | None = None) -> RobotModel:
@@ -212,4 +274,4 @@ def load_urdf(path: str | os.PathLike[str], tip: str | None = None) -> RobotMode
         text = read_bounded_text(path, MAX_URDF_FILE_BYTES)
     except FileReadError as exc:
         raise RobotFileError(f"{source}: {exc}") from None
-    return parse_urdf(text, tip=tip, source=source)
+    return parse_urdf(text, tip=tip, source=source, folder=Path(path).parent)

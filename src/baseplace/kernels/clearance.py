@@ -1,0 +1,406 @@
+"""Clearance of an arm's cycle in a cell: link capsules against obstacles, the floor and each other.
+
+The arm's collision geometry is a set of capsules (a segment and a radius) fixed in its bodies;
+the obstacles are boxes, spheres and cylinders (:mod:`.distance`). A move's joint path
+``q(u) = q0 + delta s(u)`` is checked by conservative advancement: if the distance at both ends of
+an interval of the path is ``d0, d1`` and no point of the arm can travel more than ``L`` along the
+interval, the distance anywhere inside is at least ``min(d0, d1) - L / 2``. An interval whose bound
+is below the clearance is split in two until the bound passes, a sample comes closer than the
+clearance (a contact), or ``L`` is below :data:`RESOLUTION_M` (then it passes: a contact missed
+between samples is at most half of that deep). ``L`` is the sum over joints of the joint's
+travel along the interval times :func:`motion_weights`, so no sampling step has to be guessed.
+
+Every function here is compiled and serial; the evaluator spreads chunks over threads.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from .chain import PRISMATIC, FloatArray
+from .distance import point_shape_distance, segment_segment_distance, segment_shape_distance, to_frame
+
+#: Motion bound below which an interval of a path is not split further [m]: a contact between
+#: two samples that both pass can be at most half of this deep.
+RESOLUTION_M = 1e-3
+#: The path parameter lives on a grid of 2**DEPTH steps per move, so intervals split exactly.
+DEPTH = 14
+#: ``other`` codes of a contact that is not an obstacle (obstacles are 0, 1, ...).
+FLOOR = -1
+SELF = -2  # self-contact with capsule c is coded SELF - c
+NOTHING = -(2**40)  # no geometry within reach: the clearance is +inf
+
+
+@numba.njit(cache=True, nogil=True)
+def body_poses(
+    joint_rotation: FloatArray,
+    joint_translation: FloatArray,
+    joint_type: np.ndarray,
+    joint_offset: FloatArray,
+    base_rotation: FloatArray,
+    base_translation: FloatArray,
+    q: FloatArray,
+    rotation: FloatArray,
+    translation: FloatArray,
+) -> None:
+    """World poses of body 0 (the base) and bodies 1..n at joint positions ``q`` (n,), into
+    ``rotation`` (n + 1, 3, 3) and ``translation`` (n + 1, 3): the chain's placement, then the
+    joint's motion about or along its local z."""
+    rotation[0] = base_rotation
+    translation[0] = base_translation
+    for i in range(q.shape[0]):
+        r_parent, p_parent = rotation[i], translation[i]
+        r = r_parent @ joint_rotation[i]
+        p = p_parent + r_parent @ joint_translation[i]
+        x = q[i] + joint_offset[i]
+        if joint_type[i] == PRISMATIC:
+            p = p + r[:, 2] * x
+        else:
+            c, s = np.cos(x), np.sin(x)
+            for row in range(3):
+                a, b = r[row, 0], r[row, 1]
+                r[row, 0] = a * c + b * s
+                r[row, 1] = b * c - a * s
+        rotation[i + 1] = r
+        translation[i + 1] = p
+
+
+@numba.njit(cache=True, nogil=True)
+def _capsule_ends(
+    rotation: FloatArray,
+    translation: FloatArray,
+    body: np.ndarray,
+    a: FloatArray,
+    b: FloatArray,
+    ends: FloatArray,
+) -> None:
+    """Both ends of every capsule in the world (C, 2, 3) from the bodies' poses."""
+    for c in range(body.shape[0]):
+        r, p = rotation[body[c]], translation[body[c]]
+        ends[c, 0] = p + r @ a[c]
+        ends[c, 1] = p + r @ b[c]
+
+
+@numba.njit(cache=True, nogil=True)
+def _bound_sphere(ends: FloatArray, radius: FloatArray, c: int) -> tuple[FloatArray, float]:
+    """Centre and radius of a sphere holding capsule ``c``: a cheap lower bound first."""
+    centre = 0.5 * (ends[c, 0] + ends[c, 1])
+    half = 0.5 * np.sqrt(np.sum((ends[c, 1] - ends[c, 0]) ** 2))
+    return centre, half + radius[c]
+
+
+@numba.njit(cache=True, nogil=True)
+def feature_distances(
+    ends: FloatArray,
+    radius: FloatArray,
+    on_floor: np.ndarray,
+    cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
+    distance: FloatArray,
+    nearest: np.ndarray,
+) -> None:
+    """The distance of every *feature* at one pose, into ``distance`` (C + S,): for each capsule
+    (world ends (C, 2, 3)) the nearest of the active obstacles and the floor (the floor only for
+    capsules ``on_floor``), then for each self pair (S, 2) its two capsules; ``nearest`` (C,) gets
+    what each capsule nears (an obstacle's index, :data:`FLOOR`, or :data:`NOTHING`). An obstacle
+    whose bounding-sphere bound is beyond the capsule's best so far is not computed exactly."""
+    kind, size, rotation, translation, active, floor_z, pairs = cell
+    n_capsules = ends.shape[0]
+    for c in range(n_capsules):
+        best, code = np.inf, NOTHING
+        if on_floor[c] and np.isfinite(floor_z):
+            best, code = min(ends[c, 0, 2], ends[c, 1, 2]) - floor_z - radius[c], FLOOR
+        centre, reach = _bound_sphere(ends, radius, c)
+        for o in range(kind.shape[0]):
+            if not active[o]:
+                continue
+            rot, pos = rotation[o], translation[o]
+            if point_shape_distance(kind[o], size[o], to_frame(rot, pos, centre)) - reach >= best:
+                continue
+            a, b = to_frame(rot, pos, ends[c, 0]), to_frame(rot, pos, ends[c, 1])
+            d = segment_shape_distance(kind[o], size[o], a, b)[0] - radius[c]
+            if d < best:
+                best, code = d, o
+        distance[c], nearest[c] = best, code
+    for s in range(pairs.shape[0]):
+        c1, c2 = pairs[s, 0], pairs[s, 1]
+        d = segment_segment_distance(ends[c1, 0], ends[c1, 1], ends[c2, 0], ends[c2, 1])[0]
+        distance[n_capsules + s] = d - radius[c1] - radius[c2]
+
+
+@numba.njit(cache=True, nogil=True)
+def _sample(
+    q_start: FloatArray,
+    delta: FloatArray,
+    s: float,
+    chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
+    base: tuple[FloatArray, FloatArray],
+    capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
+    work: tuple[FloatArray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    distance: FloatArray,
+) -> tuple[float, int, int]:
+    """:func:`feature_distances` at the point ``s`` of the path (the profile's progress, 0..1),
+    into ``distance``; returns the smallest, its capsule and what it nears (``SELF - c`` for
+    capsule ``c``)."""
+    q, rotation, translation, ends, nearest = work
+    for j in range(q.shape[0]):
+        q[j] = q_start[j] + delta[j] * s
+    body_poses(chain[0], chain[1], chain[2], chain[3], base[0], base[1], q, rotation, translation)
+    body, a, b, radius, on_floor = capsules
+    _capsule_ends(rotation, translation, body, a, b, ends)
+    feature_distances(ends, radius, on_floor, cell, distance, nearest)
+    f = int(np.argmin(distance))
+    n_capsules = ends.shape[0]
+    if f < n_capsules:
+        return distance[f], f, nearest[f]
+    pair = cell[6][f - n_capsules]
+    return distance[f], pair[0], SELF - pair[1]
+
+
+@numba.njit(cache=True, nogil=True)
+def _yaw_frame(base: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """World rotation and origin of a base ``x, y, z[, yaw]``."""
+    rotation = np.eye(3)
+    if base.shape[0] == 4:
+        c, s = np.cos(base[3]), np.sin(base[3])
+        rotation[0, 0], rotation[0, 1], rotation[1, 0], rotation[1, 1] = c, -s, s, c
+    return rotation, base[:3].copy()
+
+
+@numba.njit(cache=True, nogil=True)
+def _passes(d0: FloatArray, d1: FloatArray, travel: FloatArray, clearance_m: float) -> bool:
+    """Whether no feature can come closer than the clearance inside an interval: ends ``d0, d1``
+    and the most its two sides can approach each other along it, ``travel`` (F,)."""
+    for f in range(travel.shape[0]):
+        if min(d0[f], d1[f]) - 0.5 * travel[f] < clearance_m:
+            return False
+    return True
+
+
+@numba.njit(cache=True, nogil=True)
+def cycle_clearance(
+    base: FloatArray,
+    q_start: FloatArray,
+    delta: FloatArray,
+    progress: FloatArray,
+    weights: FloatArray,
+    clearance_m: float,
+    chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
+    capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
+    reach_m: float,
+) -> tuple[bool, float, int, int, int, float]:
+    """Check every move of a cycle at one base (see the module's notes).
+
+    Parameters
+    ----------
+    base : ndarray, shape (3,) or (4,)
+    q_start, delta : ndarray, shape (M, n)
+        Start and travel of every joint in every move.
+    progress : ndarray, shape (2**DEPTH + 1,)
+        The profile's ``s(u)`` on the grid of the path parameter.
+    weights : ndarray, shape (C + S, n)
+        How far a unit of each joint's travel can bring each feature's two sides together
+        (:func:`motion_weights`) [m per rad or m per m].
+    reach_m : float
+        No point of the arm is further than this from the base's origin: obstacles beyond it are
+        left out.
+
+    Returns
+    -------
+    hit, distance_m, capsule, other, move, u
+        Whether the cycle comes closer than ``clearance_m``; the smallest distance sampled (the
+        contact's, for a hit), the capsule and what it nears, the move and the path parameter.
+    """
+    n_moves, n = q_start.shape
+    rotation, origin = _yaw_frame(base)
+    kind, size, rot, pos, _, floor_z, pairs = cell
+    active = np.zeros(kind.shape[0], dtype=np.bool_)
+    for o in range(kind.shape[0]):
+        active[o] = point_shape_distance(kind[o], size[o], to_frame(rot[o], pos[o], origin)) < reach_m
+    local_cell = (kind, size, rot, pos, active, floor_z, pairs)
+    n_capsules, n_features = capsules[0].shape[0], weights.shape[0]
+    nearest = np.empty(n_capsules, dtype=np.int64)
+    work = (np.empty(n), np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)), np.empty((n_capsules, 2, 3)), nearest)
+    frame = (rotation, origin)
+    best = (np.inf, -1, NOTHING, -1, 0.0)
+    steps = progress.shape[0] - 1
+    # a depth-first split keeps at most DEPTH + 2 intervals and their end samples alive
+    slots = 2 * DEPTH + 8
+    sampled = np.empty((slots, n_features))
+    users = np.zeros(slots, dtype=np.int64)
+    stack = np.empty((slots, 4), dtype=np.int64)  # k0, k1, slot of k0, slot of k1
+    sweep, travel = np.empty(n_features), np.empty(n_features)
+    for m in range(n_moves):
+        for f in range(n_features):  # how far each feature's sides can approach over the move
+            sweep[f] = 0.0
+            for j in range(n):
+                sweep[f] += abs(delta[m, j]) * weights[f, j]
+        users[:] = 0
+        for slot, u in ((0, 0.0), (1, 1.0)):
+            d, c, o = _sample(
+                q_start[m], delta[m], u, chain, frame, capsules, local_cell, work, sampled[slot]
+            )
+            if d < best[0]:
+                best = (d, c, o, m, u)
+            if d < clearance_m:
+                return True, d, c, o, m, u
+        stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3] = 0, steps, 0, 1
+        users[0], users[1] = 1, 1
+        top = 0
+        while top >= 0:
+            k0, k1, s0, s1 = stack[top]
+            top -= 1
+            users[s0] -= 1
+            users[s1] -= 1
+            share = progress[k1] - progress[k0]
+            for f in range(n_features):
+                travel[f] = share * sweep[f]
+            if (
+                k1 - k0 < 2
+                or travel.max() <= RESOLUTION_M
+                or _passes(sampled[s0], sampled[s1], travel, clearance_m)
+            ):
+                continue
+            km = (k0 + k1) // 2
+            sm = int(np.argmin(users))  # a free slot: no interval on the stack uses it
+            users[sm] = 0
+            u = km / steps
+            d, c, o = _sample(
+                q_start[m], delta[m], progress[km], chain, frame, capsules, local_cell, work, sampled[sm]
+            )
+            if d < best[0]:
+                best = (d, c, o, m, u)
+            if d < clearance_m:
+                return True, d, c, o, m, u
+            for lo, hi, a, b in ((km, k1, sm, s1), (k0, km, s0, sm)):
+                top += 1
+                stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = lo, hi, a, b
+                users[a] += 1
+                users[b] += 1
+    return False, best[0], best[1], best[2], best[3], best[4]
+
+
+def motion_weights(
+    joint_translation: FloatArray,
+    joint_type: np.ndarray,
+    capsule_body: np.ndarray,
+    capsule_a: FloatArray,
+    capsule_b: FloatArray,
+    capsule_radius: FloatArray,
+    prismatic_travel_m: FloatArray,
+    self_pairs: np.ndarray,
+) -> tuple[FloatArray, float]:
+    """How far a unit of each joint's travel can bring each feature's two sides together,
+    (C + S, n), and how far from the base's origin any point of the capsules can be [m].
+
+    For a capsule against the cell and revolute joint ``j`` that carries it: an upper bound on the
+    distance of any of its points from the joint's axis, the lengths of the links in between plus
+    the capsule's far end and radius (``prismatic_travel_m`` (n,) adds each prismatic joint's
+    largest extension); 1 for a prismatic joint (a metre of travel moves it a metre); 0 for a
+    joint that does not carry it. For a self pair, the joints between the two bodies only, with
+    the weights of the capsule further out: the rest moves both alike.
+    """
+    n = len(joint_type)
+    links = np.linalg.norm(joint_translation, axis=-1) + prismatic_travel_m  # (n,)
+    far = np.maximum(np.linalg.norm(capsule_a, axis=-1), np.linalg.norm(capsule_b, axis=-1)) + capsule_radius
+    capsule_weights = np.zeros((len(capsule_body), n))
+    for c, body in enumerate(capsule_body):
+        for j in range(body):  # joints 0..body-1 carry body `body`
+            capsule_weights[c, j] = 1.0 if joint_type[j] == PRISMATIC else links[j + 1 : body].sum() + far[c]
+    pair_weights = np.zeros((len(self_pairs), n))
+    for s, (c1, c2) in enumerate(self_pairs):
+        inner, outer = sorted((int(c1), int(c2)), key=lambda c: int(capsule_body[c]))
+        between = np.arange(n) >= capsule_body[inner]
+        pair_weights[s] = np.where(between, capsule_weights[outer], 0.0)
+    from_base = max((links[:body].sum() + far[c] for c, body in enumerate(capsule_body)), default=0.0)
+    return np.concatenate([capsule_weights, pair_weights]), float(from_base)
+
+
+@numba.njit(cache=True, nogil=True)
+def pair_distances(
+    q: FloatArray,
+    chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
+    capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    pairs: np.ndarray,
+) -> FloatArray:
+    """Distance between the capsules of every pair (P, 2) at every configuration (S, n), (S, P)
+    [m]; negative when they overlap."""
+    n = q.shape[1]
+    body, a, b, radius, _ = capsules
+    rotation, translation = np.empty((n + 1, 3, 3)), np.empty((n + 1, 3))
+    ends = np.empty((body.shape[0], 2, 3))
+    out = np.empty((q.shape[0], pairs.shape[0]))
+    for s in range(q.shape[0]):
+        body_poses(
+            chain[0], chain[1], chain[2], chain[3], np.eye(3), np.zeros(3), q[s], rotation, translation
+        )
+        _capsule_ends(rotation, translation, body, a, b, ends)
+        for p in range(pairs.shape[0]):
+            c1, c2 = pairs[p, 0], pairs[p, 1]
+            d = segment_segment_distance(ends[c1, 0], ends[c1, 1], ends[c2, 0], ends[c2, 1])[0]
+            out[s, p] = d - radius[c1] - radius[c2]
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def pedestal_contacts(
+    bases: FloatArray,
+    floor_z: float,
+    footprint_radius_m: float,
+    kind: np.ndarray,
+    size: FloatArray,
+    rotation: FloatArray,
+    translation: FloatArray,
+    margin_m: FloatArray,
+) -> np.ndarray:
+    """For each base (N, 3 | 4), the first solid (O,) that its pedestal comes closer to than the
+    solid's margin (O,), or -1.
+
+    The pedestal is the capsule of the footprint's radius around the vertical from the floor up to
+    the base (the base point alone when there is no floor).
+    """
+    out = np.full(bases.shape[0], -1, dtype=np.int64)
+    for i in range(bases.shape[0]):
+        top = bases[i, :3].copy()
+        foot = top.copy()
+        if np.isfinite(floor_z):
+            foot[2] = min(floor_z, top[2])
+        for o in range(kind.shape[0]):
+            a = to_frame(rotation[o], translation[o], foot)
+            b = to_frame(rotation[o], translation[o], top)
+            if segment_shape_distance(kind[o], size[o], a, b)[0] - footprint_radius_m < margin_m[o]:
+                out[i] = o
+                break
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def cycles_clearance(
+    bases: FloatArray,
+    q_start: FloatArray,
+    delta: FloatArray,
+    progress: FloatArray,
+    weights: FloatArray,
+    clearance_m: float,
+    chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
+    capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
+    reach_m: float,
+) -> tuple[np.ndarray, FloatArray, np.ndarray, np.ndarray, np.ndarray, FloatArray]:
+    """:func:`cycle_clearance` of P pairs: bases (P, d), ``q_start`` and ``delta`` (P, M, n); the
+    six results as arrays (P,)."""
+    p = bases.shape[0]
+    hit = np.zeros(p, dtype=np.bool_)
+    distance, u = np.empty(p), np.empty(p)
+    capsule, other, move = (
+        np.empty(p, dtype=np.int64),
+        np.empty(p, dtype=np.int64),
+        np.empty(p, dtype=np.int64),
+    )
+    for i in range(p):
+        hit[i], distance[i], capsule[i], other[i], move[i], u[i] = cycle_clearance(
+            bases[i], q_start[i], delta[i], progress, weights, clearance_m, chain, capsules, cell, reach_m
+        )
+    return hit, distance, capsule, other, move, u

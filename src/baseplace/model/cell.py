@@ -1,0 +1,160 @@
+"""The robot's cell: obstacles, the floor, keep-out zones and the pedestal's footprint.
+
+Shapes are solids placed in the world frame: a box by its half extents about its centre, a
+cylinder by its radius and half length about its centre with its axis along its local z, a
+sphere by its radius. A base is infeasible when its pedestal (a vertical column of the footprint's
+radius from the floor up to the base) enters a keep-out zone or an obstacle, or when a link comes
+closer than ``clearance_m`` to an obstacle, the floor or another link during the cycle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..kernels import bounds
+from ..kernels.distance import BOX, CYLINDER, SPHERE
+
+#: Shape names, as the task file writes them, and their kernel codes.
+SHAPE_CODES = {"box": BOX, "sphere": SPHERE, "cylinder": CYLINDER}
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class Solid:
+    """A named solid in the world frame.
+
+    Attributes
+    ----------
+    name : str
+    kind : {"box", "sphere", "cylinder"}
+    size : ndarray, shape (3,)
+        Box: half extents [m]; sphere: ``(radius, 0, 0)``; cylinder: ``(radius, half_length, 0)``.
+    rotation : ndarray, shape (3, 3)
+        Orientation of the shape's frame in the world.
+    position : ndarray, shape (3,)
+        Centre [m].
+    """
+
+    name: str
+    kind: str
+    size: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+    position: NDArray[np.float64]
+
+    def __init__(
+        self, name: str, kind: str, size: ArrayLike, position: ArrayLike, rotation: ArrayLike | None = None
+    ) -> None:
+        if kind not in SHAPE_CODES:
+            raise ValueError(f"{name}: unknown shape {kind!r}; choose from {', '.join(SHAPE_CODES)}")
+        size_arr = np.zeros(3)
+        given = np.atleast_1d(np.asarray(size, dtype=float))
+        size_arr[: given.size] = given[:3]
+        used = {"box": 3, "sphere": 1, "cylinder": 2}[kind]
+        if given.size != used:
+            raise ValueError(f"{name}: a {kind} takes {used} size value(s), got {given.size}")
+        for value in size_arr[:used]:
+            if not value > 0:
+                raise ValueError(f"{name}: sizes must be positive, got {value:g}")
+        bounds.lengths_m(size_arr, f"{name}: size")
+        position_arr = bounds.lengths_m(np.asarray(position, dtype=float).reshape(3), f"{name}: position")
+        rotation_arr = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float).reshape(3, 3)
+        if not np.allclose(rotation_arr @ rotation_arr.T, np.eye(3), atol=1e-9):
+            raise ValueError(f"{name}: rotation must be orthonormal")
+        for arr in (size_arr, position_arr, rotation_arr):
+            arr.setflags(write=False)
+        object.__setattr__(self, "name", str(name))
+        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "size", size_arr)
+        object.__setattr__(self, "rotation", rotation_arr)
+        object.__setattr__(self, "position", position_arr)
+
+    @classmethod
+    def box(
+        cls, name: str, extents_m: ArrayLike, position: ArrayLike, rotation: ArrayLike | None = None
+    ) -> Solid:
+        """A box of full side lengths ``extents_m`` (3,) centred at ``position``."""
+        return cls(name, "box", 0.5 * np.asarray(extents_m, dtype=float), position, rotation)
+
+    @classmethod
+    def cylinder(
+        cls,
+        name: str,
+        radius_m: float,
+        length_m: float,
+        position: ArrayLike,
+        rotation: ArrayLike | None = None,
+    ) -> Solid:
+        """A cylinder of full length ``length_m`` along its local z, centred at ``position``."""
+        return cls(name, "cylinder", (radius_m, 0.5 * length_m), position, rotation)
+
+    @classmethod
+    def sphere(cls, name: str, radius_m: float, position: ArrayLike) -> Solid:
+        return cls(name, "sphere", (radius_m,), position)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """What surrounds the robot.
+
+    Attributes
+    ----------
+    obstacles : tuple of Solid
+        No link may come closer than ``clearance_m`` to these, nor may the pedestal touch them.
+    keep_out : tuple of Solid
+        Zones the pedestal may not stand in (links may pass over them).
+    floor_z : float or None
+        Height of the floor plane [m]; no floor when None. Links other than the base link stay
+        ``clearance_m`` above it.
+    clearance_m : float
+        Links closer than this to anything count as touching [m].
+    footprint_radius_m : float
+        Radius of the pedestal's footprint [m] (0: the base point alone).
+    self_collision : bool
+        Whether links are checked against each other.
+    self_collision_ignore, self_collision_check : tuple of (str, str)
+        Link pairs never checked, and pairs always checked, whatever the automatic choice.
+    """
+
+    obstacles: tuple[Solid, ...] = ()
+    keep_out: tuple[Solid, ...] = ()
+    floor_z: float | None = None
+    clearance_m: float = 0.0
+    footprint_radius_m: float = 0.0
+    self_collision: bool = True
+    self_collision_ignore: tuple[tuple[str, str], ...] = field(default_factory=tuple)
+    self_collision_check: tuple[tuple[str, str], ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        object.__setattr__(self, "keep_out", tuple(self.keep_out))
+        if self.floor_z is not None:
+            object.__setattr__(self, "floor_z", bounds.length_m(self.floor_z, "cell floor"))
+        object.__setattr__(
+            self, "clearance_m", bounds.within(self.clearance_m, "cell clearance", 0, 1.0, "m")
+        )
+        radius = bounds.within(self.footprint_radius_m, "cell base_footprint radius", 0, 100.0, "m")
+        object.__setattr__(self, "footprint_radius_m", radius)
+        names = [s.name for s in (*self.obstacles, *self.keep_out)]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"cell: the name {repeated[0]!r} is given twice")
+        for what in ("self_collision_ignore", "self_collision_check"):
+            pairs = tuple((str(a), str(b)) for a, b in getattr(self, what))
+            object.__setattr__(self, what, pairs)
+
+    @property
+    def is_empty(self) -> bool:
+        """Nothing to check but, possibly, the arm against itself."""
+        return not self.obstacles and not self.keep_out and self.floor_z is None
+
+    def arrays(
+        self, solids: tuple[Solid, ...]
+    ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Kernel arrays of solids: codes (O,), sizes (O, 3), rotations (O, 3, 3), centres (O, 3)."""
+        kind = np.array([SHAPE_CODES[s.kind] for s in solids], dtype=np.int64)
+        size = np.array([s.size for s in solids], dtype=float).reshape(-1, 3)
+        rotation = np.array([s.rotation for s in solids], dtype=float).reshape(-1, 3, 3)
+        position = np.array([s.position for s in solids], dtype=float).reshape(-1, 3)
+        return kind, size, rotation, position
