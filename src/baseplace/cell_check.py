@@ -99,6 +99,13 @@ class CellCheck:
         )
 
     @cached_property
+    def _margin(self) -> FloatArray:
+        """Touching distance per feature: the clearance against the cell; zero between links,
+        whose capsules already enclose them and sit close by design at the joints."""
+        n_capsules, n_pairs = len(self.capsules), len(self.self_pairs)
+        return np.concatenate([np.full(n_capsules, self.cell.clearance_m), np.zeros(n_pairs)])
+
+    @cached_property
     def _progress(self) -> FloatArray:
         s, _, _ = normalised_path(self.profile, np.linspace(0.0, 1.0, 2**DEPTH + 1))
         return np.ascontiguousarray(s)
@@ -135,7 +142,7 @@ class CellCheck:
             np.ascontiguousarray(delta, dtype=float),
             self._progress,
             reach,
-            self.cell.clearance_m,
+            self._margin,
             chain,
             caps,
             self._kernel_cell,

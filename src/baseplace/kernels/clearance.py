@@ -138,11 +138,12 @@ def _sample(
     capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
     cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
     work: tuple[FloatArray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    margin: FloatArray,
     distance: FloatArray,
-) -> tuple[float, int, int]:
+) -> tuple[float, float, int, int]:
     """:func:`feature_distances` at the point ``s`` of the path (the profile's progress, 0..1),
-    into ``distance``; returns the smallest, its capsule and what it nears (``SELF - c`` for
-    capsule ``c``)."""
+    into ``distance``. Returns, for the feature nearest its margin (F,), the distance less the
+    margin, the distance, its capsule and what it nears (``SELF - c`` for capsule ``c``)."""
     q, rotation, translation, ends, nearest = work
     for j in range(q.shape[0]):
         q[j] = q_start[j] + delta[j] * s
@@ -150,12 +151,12 @@ def _sample(
     body, a, b, radius, on_floor = capsules
     _capsule_ends(rotation, translation, body, a, b, ends)
     feature_distances(ends, radius, on_floor, cell, distance, nearest)
-    f = int(np.argmin(distance))
+    f = int(np.argmin(distance - margin))
     n_capsules = ends.shape[0]
     if f < n_capsules:
-        return distance[f], f, nearest[f]
+        return distance[f] - margin[f], distance[f], f, nearest[f]
     pair = cell[6][f - n_capsules]
-    return distance[f], pair[0], SELF - pair[1]
+    return distance[f] - margin[f], distance[f], pair[0], SELF - pair[1]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -169,11 +170,11 @@ def _yaw_frame(base: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 
 @numba.njit(cache=True, nogil=True)
-def _passes(d0: FloatArray, d1: FloatArray, travel: FloatArray, clearance_m: float) -> bool:
-    """Whether no feature can come closer than the clearance inside an interval: ends ``d0, d1``
+def _passes(d0: FloatArray, d1: FloatArray, travel: FloatArray, margin: FloatArray) -> bool:
+    """Whether no feature can come closer than its margin inside an interval: ends ``d0, d1``
     and the most its two sides can approach each other along it, ``travel`` (F,)."""
     for f in range(travel.shape[0]):
-        if min(d0[f], d1[f]) - 0.5 * travel[f] < clearance_m:
+        if min(d0[f], d1[f]) - 0.5 * travel[f] < margin[f]:
             return False
     return True
 
@@ -185,7 +186,7 @@ def cycle_clearance(
     delta: FloatArray,
     progress: FloatArray,
     weights: FloatArray,
-    clearance_m: float,
+    margin: FloatArray,
     chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
     capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
     cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
@@ -203,6 +204,8 @@ def cycle_clearance(
     weights : ndarray, shape (C + S, n)
         How far a unit of each joint's travel can bring each feature's two sides together
         (:func:`motion_weights`) [m per rad or m per m].
+    margin : ndarray, shape (C + S,)
+        The distance below which each feature counts as touching [m].
     reach_m : float
         No point of the arm is further than this from the base's origin: obstacles beyond it are
         left out.
@@ -210,8 +213,9 @@ def cycle_clearance(
     Returns
     -------
     hit, distance_m, capsule, other, move, u
-        Whether the cycle comes closer than ``clearance_m``; the smallest distance sampled (the
-        contact's, for a hit), the capsule and what it nears, the move and the path parameter.
+        Whether some feature comes closer than its margin; the distance of the sample nearest
+        to its margin (the contact's, for a hit), the capsule and what it nears, the move and
+        the path parameter.
     """
     n_moves, n = q_start.shape
     rotation, origin = _yaw_frame(base)
@@ -224,7 +228,7 @@ def cycle_clearance(
     nearest = np.empty(n_capsules, dtype=np.int64)
     work = (np.empty(n), np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)), np.empty((n_capsules, 2, 3)), nearest)
     frame = (rotation, origin)
-    best = (np.inf, -1, NOTHING, -1, 0.0)
+    best = (np.inf, np.inf, -1, NOTHING, -1, 0.0)
     steps = progress.shape[0] - 1
     # a depth-first split keeps at most DEPTH + 2 intervals and their end samples alive
     slots = 2 * DEPTH + 8
@@ -239,12 +243,11 @@ def cycle_clearance(
                 sweep[f] += abs(delta[m, j]) * weights[f, j]
         users[:] = 0
         for slot, u in ((0, 0.0), (1, 1.0)):
-            d, c, o = _sample(
-                q_start[m], delta[m], u, chain, frame, capsules, local_cell, work, sampled[slot]
-            )
-            if d < best[0]:
-                best = (d, c, o, m, u)
-            if d < clearance_m:
+            args = (chain, frame, capsules, local_cell, work, margin, sampled[slot])
+            slack, d, c, o = _sample(q_start[m], delta[m], u, *args)
+            if slack < best[0]:
+                best = (slack, d, c, o, m, u)
+            if slack < 0:
                 return True, d, c, o, m, u
         stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3] = 0, steps, 0, 1
         users[0], users[1] = 1, 1
@@ -252,34 +255,28 @@ def cycle_clearance(
         while top >= 0:
             k0, k1, s0, s1 = stack[top]
             top -= 1
-            users[s0] -= 1
-            users[s1] -= 1
             share = progress[k1] - progress[k0]
             for f in range(n_features):
                 travel[f] = share * sweep[f]
-            if (
-                k1 - k0 < 2
-                or travel.max() <= RESOLUTION_M
-                or _passes(sampled[s0], sampled[s1], travel, clearance_m)
-            ):
-                continue
-            km = (k0 + k1) // 2
-            sm = int(np.argmin(users))  # a free slot: no interval on the stack uses it
-            users[sm] = 0
-            u = km / steps
-            d, c, o = _sample(
-                q_start[m], delta[m], progress[km], chain, frame, capsules, local_cell, work, sampled[sm]
-            )
-            if d < best[0]:
-                best = (d, c, o, m, u)
-            if d < clearance_m:
-                return True, d, c, o, m, u
-            for lo, hi, a, b in ((km, k1, sm, s1), (k0, km, s0, sm)):
-                top += 1
-                stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = lo, hi, a, b
-                users[a] += 1
-                users[b] += 1
-    return False, best[0], best[1], best[2], best[3], best[4]
+            split = k1 - k0 >= 2 and travel.max() > RESOLUTION_M
+            if split and not _passes(sampled[s0], sampled[s1], travel, margin):
+                km = (k0 + k1) // 2
+                sm = int(np.argmin(users))  # a free slot: no interval on the stack uses it
+                u = km / steps
+                args = (chain, frame, capsules, local_cell, work, margin, sampled[sm])
+                slack, d, c, o = _sample(q_start[m], delta[m], progress[km], *args)
+                if slack < best[0]:
+                    best = (slack, d, c, o, m, u)
+                if slack < 0:
+                    return True, d, c, o, m, u
+                for lo, hi, a, b in ((km, k1, sm, s1), (k0, km, s0, sm)):
+                    top += 1
+                    stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = lo, hi, a, b
+                    users[a] += 1
+                    users[b] += 1
+            users[s0] -= 1  # the interval just handled no longer needs its ends
+            users[s1] -= 1
+    return False, best[1], best[2], best[3], best[4], best[5]
 
 
 def motion_weights(
@@ -383,7 +380,7 @@ def cycles_clearance(
     delta: FloatArray,
     progress: FloatArray,
     weights: FloatArray,
-    clearance_m: float,
+    margin: FloatArray,
     chain: tuple[FloatArray, FloatArray, np.ndarray, FloatArray],
     capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
     cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
@@ -401,6 +398,6 @@ def cycles_clearance(
     )
     for i in range(p):
         hit[i], distance[i], capsule[i], other[i], move[i], u[i] = cycle_clearance(
-            bases[i], q_start[i], delta[i], progress, weights, clearance_m, chain, capsules, cell, reach_m
+            bases[i], q_start[i], delta[i], progress, weights, margin, chain, capsules, cell, reach_m
         )
     return hit, distance, capsule, other, move, u

@@ -25,6 +25,9 @@ _SHORTEST_M = 1e-3
 #: setup assistant samples too), and the share that counts as "always".
 SELF_COLLISION_SAMPLES = 2000
 ALWAYS_SHARE = 0.95
+#: A pair whose distance changes by less than this over the samples is held rigid by the joints
+#: between (a wrist's housings): its capsules' overlap says nothing about a real contact [m].
+RIGID_PAIR_M = 0.01
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,7 +124,8 @@ def self_collision_pairs(
     Pairs on the same or on adjacent bodies are never checked. Of the rest, those in contact in at
     least :data:`ALWAYS_SHARE` of :data:`SELF_COLLISION_SAMPLES` random configurations within the
     joint ranges (drawn from ``numpy.random.default_rng(seed)``; an unlimited joint over one turn)
-    or in none of them are left out, as MoveIt's setup assistant does; then the link pairs of
+    or in none of them are left out, as MoveIt's setup assistant does, and so are pairs whose
+    distance changes by less than :data:`RIGID_PAIR_M` over the samples; then the link pairs of
     ``ignore`` are left out and those of ``check`` put back.
     """
     names = capsules.body_names
@@ -148,7 +152,8 @@ def self_collision_pairs(
         q = rng.uniform(low, high, size=(SELF_COLLISION_SAMPLES, chain.n_joints))
         distance = pair_distances(q, chain_arrays(chain), capsules.arrays(), pairs)
         share = (distance < 0).mean(axis=0)
-        keep = (share > 0) & (share < ALWAYS_SHARE)
+        varies = np.ptp(distance, axis=0) >= RIGID_PAIR_M
+        keep = (share > 0) & (share < ALWAYS_SHARE) & varies
 
     def named(p: NDArray[np.int64]) -> frozenset[str]:
         return frozenset((names[body[p[0]]], names[body[p[1]]]))

@@ -158,7 +158,7 @@ def build_task_file(spec: TaskSpec, name: str, folder: Path) -> TaskFile:
             f"unknown configuration {spec.configuration!r} for {robot.name}: "
             f"expected auto or one of {', '.join(labels)}",
         )
-    cell = None if spec.cell is None else build_cell(spec.cell, name, folder)
+    cell = None if spec.cell is None else build_cell(spec.cell, name, folder, robot.collision.body_names)
     task = Task(
         moves=tuple(moves),
         profile=spec.profile,

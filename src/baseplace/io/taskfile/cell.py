@@ -12,8 +12,9 @@ from .errors import TaskFileError
 from .schema import CellSpec, SelfCollisionSpec, SolidSpec
 
 
-def build_cell(spec: CellSpec, name: str, folder: Path) -> Cell:
-    """The cell a task file describes; mesh paths are relative to ``folder``.
+def build_cell(spec: CellSpec, name: str, folder: Path, links: tuple[str, ...]) -> Cell:
+    """The cell a task file describes; mesh paths are relative to ``folder``; ``links`` are the
+    robot's link names, which ``self_collision`` pairs must use.
 
     Raises
     ------
@@ -30,6 +31,14 @@ def build_cell(spec: CellSpec, name: str, folder: Path) -> Cell:
                 raise TaskFileError(name, where, str(exc)) from None
     self_collision = spec.self_collision
     pairs = self_collision if isinstance(self_collision, SelfCollisionSpec) else SelfCollisionSpec()
+    for key in ("ignore", "check"):
+        for i, pair in enumerate(getattr(pairs, key)):
+            for link in pair:
+                if link not in links:
+                    where = f"cell.self_collision.{key}[{i}]"
+                    raise TaskFileError(
+                        name, where, f"unknown link {link!r}; the links are {', '.join(links)}"
+                    )
     try:
         return Cell(
             obstacles=tuple(solids["obstacles"]),

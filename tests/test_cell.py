@@ -1,0 +1,249 @@
+"""Cells: obstacles, the floor, keep-out zones and self-collision decide feasibility.
+
+The distances themselves are checked against coal in tests/test_distance.py and
+tests/test_cell_reference.py; here: what the evaluator makes of them, by properties that hold
+whatever the sampling, and the task file's ``cell:``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from baseplace.cell_check import CellCheck
+from baseplace.cli import main
+from baseplace.evaluate import evaluate
+from baseplace.io.taskfile import TaskFileError, load_task_file, parse_task_text
+from baseplace.kernels.reasons import Reason
+from baseplace.kernels.trajectories import normalised_path
+from baseplace.model.cell import Cell, Solid
+from baseplace.model.collision import self_collision_pairs
+from baseplace.model.registry import load_robot
+from baseplace.model.task import Move, Task
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+PAPER = load_robot("paper-arm")
+UR5E = load_robot("ur5e")
+#: Example 3's move: the paper arm's wrist centre from P_A to P_B in 1 s.
+MOVE = Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0)
+TASK = Task((MOVE,))
+GRID = np.array([(x, y, 0.0) for x in np.linspace(-0.8, 0.8, 9) for y in np.linspace(-0.8, 0.8, 9)])
+
+
+def _wrist(robot, q):  # world position of the tool point at joint positions q (n,)
+    return robot.forward_kinematics(q).tool_point
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    q0=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    dq=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    u=st.floats(0.05, 0.95),
+)
+def test_a_move_through_a_small_box_is_caught_whatever_the_sampling(q0, dq, u):
+    """A 1 cm box where the wrist passes at some moment of the move, clear of both ends."""
+    q0, dq = np.array(q0), np.array(dq)
+    s = normalised_path("cubic", np.array([0.0, u, 1.0]))[0]
+    ends = [_wrist(PAPER, q0 + dq * si) for si in s]
+    box = Solid.box("fixture", [0.01, 0.01, 0.01], ends[1])
+    assume(min(np.linalg.norm(ends[0] - ends[1]), np.linalg.norm(ends[2] - ends[1])) > 0.2)
+    check = CellCheck(PAPER, Cell(obstacles=(box,), self_collision=False), "cubic", np.ones(1))
+    found = check.cycles(np.zeros((1, 3)), q0[None, None], dq[None, None])
+    assert found.hit[0]
+    assert check.names[found.other[0]] == "fixture"
+    assert found.distance_m[0] < 0
+
+
+def test_obstacles_out_of_reach_change_no_result_bit_for_bit():
+    far = Cell(
+        obstacles=(Solid.box("far", [1, 1, 1], [40, 0, 0]), Solid.sphere("above", 0.5, [0, 0, 30])),
+        floor_z=-20.0,
+        self_collision=False,
+    )
+    plain = evaluate(PAPER, TASK, GRID)
+    celled = evaluate(PAPER, dataclasses.replace(TASK, cell=far), GRID)
+    for name in ("cost", "feasible", "reason", "configuration", "energy_j", "peak_torque_nm", "q_goal"):
+        np.testing.assert_array_equal(getattr(celled, name), getattr(plain, name))
+    assert plain.feasible.sum() > 10
+    assert np.all(np.isnan(plain.clearance_m))  # no cell: nothing checked
+    assert np.all(celled.clearance_m[celled.feasible] > 10)  # the floor, 20 m down, is nearest
+
+
+def _cell_with_box(half_size: float) -> Cell:
+    return Cell(obstacles=(Solid("block", "box", [half_size] * 3, [0.9, 0.2, 0.7]),), self_collision=False)
+
+
+def test_a_feasible_base_stays_feasible_when_its_obstacle_shrinks():
+    big = evaluate(PAPER, dataclasses.replace(TASK, cell=_cell_with_box(0.3)), GRID)
+    small = evaluate(PAPER, dataclasses.replace(TASK, cell=_cell_with_box(0.15)), GRID)
+    plain = evaluate(PAPER, TASK, GRID)
+    assert np.all(small.feasible[big.feasible])
+    assert np.all(plain.feasible[small.feasible])
+    hit = big.reason == Reason.COLLISION
+    assert hit.sum() > 5 and (small.feasible & hit).any()  # the box matters, and less when smaller
+    # the kept configuration is the cheapest collision-free one: never cheaper than without the box
+    assert np.all(big.cost[big.feasible] >= plain.cost[big.feasible])
+
+
+def test_a_collision_names_the_link_the_obstacle_the_move_and_the_time():
+    evaluation = evaluate(PAPER, dataclasses.replace(TASK, cell=_cell_with_box(0.3)), GRID)
+    i = int(np.flatnonzero(evaluation.reason == Reason.COLLISION)[0])
+    text = evaluation.reason_text(i)
+    assert " hits block in move 1 at t = " in text and text.endswith(" s")
+    assert text.split()[0] in PAPER.collision.body_names
+    assert 0 <= evaluation.contact_time_s[i] <= 1.0
+    assert evaluation.clearance_m[i] < 0
+    assert np.isinf(evaluation.cost[i]) and not evaluation.feasible[i]
+
+
+def test_auto_keeps_the_cheapest_collision_free_configuration():
+    cell = _cell_with_box(0.3)
+    with_cell = evaluate(PAPER, dataclasses.replace(TASK, cell=cell), GRID)
+    plain = evaluate(PAPER, TASK, GRID)
+    moved = np.flatnonzero(with_cell.feasible & (with_cell.configuration != plain.configuration))
+    assert len(moved), "the box should push some base onto another configuration"
+    for i in moved[:3]:
+        label = with_cell.labels[with_cell.configuration[i]]
+        fixed = dataclasses.replace(TASK, configuration=label, cell=cell)
+        again = evaluate(PAPER, fixed, GRID[i : i + 1])
+        assert again.feasible[0] and again.cost[0] == with_cell.cost[i]
+        cheaper = dataclasses.replace(TASK, configuration=plain.labels[plain.configuration[i]], cell=cell)
+        assert evaluate(PAPER, cheaper, GRID[i : i + 1]).reason[0] == Reason.COLLISION
+
+
+def test_the_floor_spares_the_base_link_and_catches_a_link_below_it():
+    # the wrist centre 0.2 m above a floor at the base's height: the bars (0.05 m) pass; at 0.03 m
+    # the wrist's capsules dip under it
+    high = Task((Move([1.0, 0.3, 0.2], [1.0, -0.3, 0.2]),), cell=Cell(floor_z=0.0, self_collision=False))
+    low = Task((Move([1.0, 0.3, 0.03], [1.0, -0.3, 0.03]),), cell=Cell(floor_z=0.0, self_collision=False))
+    base = np.zeros((1, 3))
+    ok, hit = evaluate(PAPER, high, base), evaluate(PAPER, low, base)
+    assert ok.feasible[0], ok.reason_text(0)
+    assert not hit.feasible[0] and "hits floor in move 1" in hit.reason_text(0)
+    assert hit.geometry_names[hit.contact_link[0]] != "column"
+
+
+def test_keep_out_zones_and_obstacles_block_the_pedestal():
+    cell = Cell(
+        obstacles=(Solid.box("table", [0.4, 0.4, 0.8], [0.0, 0.6, 0.4]),),
+        keep_out=(Solid.box("walkway", [2.0, 0.3, 0.1], [0.0, -0.6, 0.05]),),
+        floor_z=0.0,
+        footprint_radius_m=0.15,
+        self_collision=False,
+    )
+    bases = np.array([[0.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, -0.5, 0.0], [0.0, 0.3, 0.0], [0.0, 0.2, 0.0]])
+    evaluation = evaluate(PAPER, dataclasses.replace(TASK, cell=cell), bases)
+    assert evaluation.reason_text(1) == "the pedestal stands in table"
+    assert evaluation.reason_text(2) == "the pedestal stands in walkway"
+    assert evaluation.reason_text(3) == "the pedestal stands in table"  # 0.1 m away, radius 0.15
+    assert evaluation.reason[4] != Reason.FOOTPRINT  # 0.2 m away
+    assert np.all(np.isnan(evaluation.energy_j[1:4]))
+
+
+def test_self_collision_pairs_leave_out_adjacent_always_and_never_touching_links():
+    pairs = self_collision_pairs(UR5E.chain, UR5E.collision, UR5E.position_limits)
+    body = UR5E.collision.body
+    assert len(pairs)
+    assert np.all(np.abs(body[pairs[:, 0]] - body[pairs[:, 1]]) >= 2)
+    names = UR5E.collision.body_names
+    kept = {frozenset((names[body[a]], names[body[b]])) for a, b in pairs}
+    assert frozenset(("base_link", "forearm_link")) in kept  # a folded arm reaches its base
+    ignored = self_collision_pairs(
+        UR5E.chain, UR5E.collision, UR5E.position_limits, ignore=(("base_link", "forearm_link"),)
+    )
+    assert len(ignored) < len(pairs)
+    with pytest.raises(ValueError, match="unknown link 'elbow'"):
+        self_collision_pairs(UR5E.chain, UR5E.collision, UR5E.position_limits, check=(("elbow", "base_link"),))
+
+
+def test_the_arm_folded_onto_its_own_base_is_a_self_collision():
+    # the paper arm's wrist centre inside its own column
+    task = Task((Move([0.05, 0.0, 0.5], [0.5, 0.0, 0.5]),), cell=Cell(self_collision_check=(("column", "wrist_1"),)))
+    evaluation = evaluate(PAPER, task, np.zeros((1, 3)))
+    assert evaluation.reason[0] == Reason.COLLISION
+    text = evaluation.reason_text(0)
+    assert "column" in text and "in move 1 at t = 0.00 s" in text
+
+
+CELL_TASK = textwrap.dedent(
+    """
+    robot: paper-arm
+    moves:
+      - {start: [1.2, 0.8, 0.6], goal: [1.4, -0.6, 1.2], duration: 1.0}
+    search: {x: "-0.4:0.2:0.4", y: "-0.4:0.2:0.4", z: 0}
+    cell:
+      floor: -0.2
+      clearance: 0.01
+      obstacles:
+        - {name: table, box: [1.2, 0.8, 0.75], position: [0.9, 0, 0.375], rpy_deg: [0, 0, 90]}
+        - {name: column, cylinder: {radius: 0.1, length: 2.0}, position: [0, 1, 1]}
+        - {name: fixture, sphere: 0.15, position: [0.6, -0.4, 0.9]}
+      keep_out:
+        - {name: conveyor, box: [2.0, 0.4, 1.0], position: [0, 0.7, 0.5]}
+      base_footprint: {radius: 0.15}
+      self_collision: {ignore: [[column, wrist_3]]}
+    """
+)
+
+
+def test_the_task_file_cell_reads_every_field():
+    cell = parse_task_text(CELL_TASK).task.cell
+    assert cell is not None
+    table, column, fixture = cell.obstacles
+    np.testing.assert_allclose(table.size, [0.6, 0.4, 0.375])
+    np.testing.assert_allclose(table.rotation, [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-15)
+    assert (column.kind, *column.size[:2]) == ("cylinder", 0.1, 1.0)
+    assert (fixture.kind, fixture.size[0]) == ("sphere", 0.15)
+    assert cell.keep_out[0].name == "conveyor" and cell.floor_z == -0.2 and cell.clearance_m == 0.01
+    assert cell.footprint_radius_m == 0.15
+    assert cell.self_collision_ignore == (("column", "wrist_3"),)
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "words"),
+    [
+        ("{name: cone, cone: 1, position: [0, 0, 0]}", "cell.obstacles[0]", "cone"),
+        ("{name: b, box: [1, -1, 1], position: [0, 0, 0]}", "cell.obstacles[0].box", "positive"),
+        ("{name: b, box: [1, 1, 1], sphere: 1, position: [0, 0, 0]}", "cell.obstacles[0]", "exactly one"),
+        ("{name: b, sphere: 0, position: [0, 0, 0]}", "cell.obstacles[0].sphere", "positive"),
+        ("{name: b, sphere: 1, scale: 2, position: [0, 0, 0]}", "cell.obstacles[0]", "mesh only"),
+        ("{name: b, sphere: 1}", "cell.obstacles[0].position", "required"),
+    ],
+)
+def test_a_malformed_obstacle_names_its_field(change, field, words):
+    text = CELL_TASK.replace(
+        "- {name: table, box: [1.2, 0.8, 0.75], position: [0.9, 0, 0.375], rpy_deg: [0, 0, 90]}", f"- {change}"
+    )
+    with pytest.raises(TaskFileError) as caught:
+        parse_task_text(text)
+    assert caught.value.where.startswith(field), str(caught.value)
+    assert words in str(caught.value)
+
+
+def test_two_solids_of_one_name_and_unknown_links_are_refused():
+    with pytest.raises(TaskFileError, match="given twice"):
+        parse_task_text(CELL_TASK.replace("name: fixture", "name: table"))
+    with pytest.raises(TaskFileError, match=r"self_collision.ignore\[0\]: unknown link 'elbow'"):
+        parse_task_text(CELL_TASK.replace("[column, wrist_3]", "[column, elbow]"))
+
+
+def test_the_cli_refuses_a_bad_cell_with_one_line_and_status_2(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text(CELL_TASK.replace("sphere: 0.15", "sphere: -0.15"))
+    assert main(["evaluate", str(path), "--base", "0", "0", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "bad.yaml: cell.obstacles[2].sphere" in err, err
+
+
+def test_shipped_examples_with_cells_load():
+    for path in sorted(EXAMPLES.glob("*.yaml")):
+        loaded = load_task_file(path)
+        if loaded.task.cell is not None:
+            assert loaded.task.cell.obstacles or loaded.task.cell.floor_z is not None, path.name
