@@ -16,7 +16,7 @@
 #
 # Criterion: energy with energy: absolute (sum of the integral of |tau qd| over the joints): the
 # drives do not feed braking energy back, so that is what the cell draws. A designer who wants
-# torque margin on the shoulder for a heavier blank later would use pacs-t instead (see below).
+# torque margin on the shoulder for a heavier blank later would use pacs-t instead (`compare`).
 #
 # Human base: centred on the door, 0.6 m in front of it, facing +x: (0, 0.2, 0.5), yaw 0.
 #
@@ -30,37 +30,37 @@
 # every (x, y) (checked over the whole grid, each yaw evaluated on its own); the yaw axis is kept
 # as that check.
 #
+# The cell (`cell:` below): the floor; the blanks' table (top at 0.70 m, from x = 0.6); the
+# machine's front wall at y = 0.8..0.85 with its door (x -0.4..0.4, z 0.6..1.5 m), its bed and the
+# vise inside; an operator aisle (x < -0.5) the stand may not stand in; the stand's 0.4 m plate.
+# Links stay 1 cm clear of all of it. The gripper is not part of the arm's geometry (it ends at
+# the flange), so the fingers' own clearance is the designer's to check.
+#
 # What the search found (baseplace 2026-12-16, two runs on a 2-core machine shared with other work:
 # the times are the search itself, the command's wall time with start-up in brackets, both
-# without --out; the times with --out, which also draws the figures, are under Wall times):
-# - Human base: E = 365.20 J per cycle, feasible (back-down-flip), shoulder_lift peak 254.5 N m
-#   (77% of its 330 N m rating), shoulder_pan at most 86 deg/s (72% of 120 deg/s).
-# - Exhaustive optimum (solve --method grid: 2,052 bases in 0.45-0.73 s [1.5-1.8 s]): (0.32, 0.04,
-#   0.5) (every yaw ties; the grid reports -180), E = 249.58 J: 31.7% less than the human base.
-#   Configuration back-down-flip. It sits on the edge of the feasible area: shoulder_pan at
-#   119 deg/s (99% of its 120 deg/s) and shoulder_lift at 288.6 N m (87% of its rating).
-# - Elbow-down (both the human base and the optimum): baseplace checks no collisions, and at the
-#   optimum the elbow is at (0.87, -0.20) and 0.54 m high while the blank is picked, i.e. under the
-#   table top (the human base's elbow, at (0.54, -0.05) and 0.51 m, grazes the table's edge).
-#   With the elbow kept up (configuration: back-up-flip, the cheapest elbow-up one) the optimum is
-#   (0.20, 0.20, 0.5), E = 399.65 J: 22.4% less than the human base in that configuration
-#   (514.99 J; 672 feasible bases); front-up-noflip gives (0.24, 0.12, 0.5), 411.28 J (532.24 J).
-# - PACS (default parameters): (0.16, 0, 0.5), yaw 90, E = 251.43 J (31.2% less; 0.7% above the
-#   optimum) after 168 distinct evaluations, 0.37-0.39 s [1.4-1.6 s].
-# - PACS-T, gamma = 2 (compare): (0.12, 0.44, 0.5), E = 479.02 J but only 173.2 N m on the shoulder.
-# - Feasible: 712 bases (34.7%). Out of reach: 964 (47.0%: too far from the vise or the table).
-#   Rated SPEED binds at 376 (18.3%): shoulder_pan (120 deg/s) at 344 (x 0.16..0.44, y >= 0.08,
-#   beside the table; up to 39% over), the elbow at 32 (x -0.16..0.04, y >= 0.44, close to the
-#   door; up to 138% over: its +-180 deg range makes it turn the long way round on the reach into
-#   the vise; wrist_1, the joint that bound there with a +-360 deg elbow, is up to 83% over too).
-#   No joint range binds. Rated TORQUE does not bind with 10 kg: at most 91% on shoulder_lift,
-#   89% on the elbow; at the human base the loaded payload can rise to 15 kg (96% on
-#   shoulder_lift) and at 17.5 kg it fails with "shoulder_lift would need 5% more than its rated
-#   torque" (the UR10e's rated payload is 12.5 kg).
-# - Wall times: evaluate 1.1-1.2 s, solve grid 1.5-1.8 s, solve pacs 1.4-1.6 s, compare 4.8-5.5 s,
-#   map 4.0-4.7 s (it always writes its figure: to out/map without --out). With --out DIR (the
-#   figures; the grid also streams its costs into DIR/solve.sweep so that a stopped run resumes,
-#   at the same search time): solve grid 3.1 s, solve pacs 3.2 s, compare 8.6-8.9 s.
+# without --out):
+# - Human base: E = 514.99 J per cycle, feasible (back-up-flip). The cheaper elbow-down
+#   configuration (back-down-flip, 365.20 J) is infeasible there: "forearm_link hits table in
+#   move 1 at t = 0.00 s", the elbow dips into the table at the pick. Nearest approach with the
+#   elbow up: 7.1 cm, wrist_1_link to machine_wall_right on the way out of the machine.
+# - Exhaustive optimum (solve --method grid: 2,052 bases in 1.1-1.2 s [2.4-2.9 s]): (-0.16, 0,
+#   0.5) (every yaw ties; the grid reports -180), E = 301.28 J: 41.5% less than the human base.
+#   Configuration back-down-flip: from there the lowered elbow stays in front of the table, 1.9 cm
+#   clear of it at the pick (the nearest approach of the cycle). Peaks: shoulder_lift 88% of its
+#   torque, wrist_1 104 deg/s (58%).
+# - Without the cell (cell: removed) the optimum was (0.32, 0.04, 0.5), 249.58 J, with the elbow
+#   under the table top: "upper_arm_link hits table in move 1 at t = 0.00 s" now, and the best
+#   configuration left there costs 551.74 J.
+# - PACS (default parameters): (0.20, 0.20, 0.5), yaw 90, E = 399.65 J (22.4% less than the human
+#   base, but 32.6% above the optimum: it stays elbow-up) after 170 distinct evaluations,
+#   0.71-0.74 s [2.4-2.7 s].
+# - Feasible: 632 bases (30.8%). The stand stands in the operator aisle at 608 (x <= -0.32) and in
+#   the table at 136. Out of reach: 320. Rated SPEED binds at 292: shoulder_pan (120 deg/s) at 260
+#   (x 0.16..0.44, y >= 0.12, beside the table; up to 34% over) and the elbow at 32 (x -0.16..0.04,
+#   y >= 0.44, close to the door; up to 138% over: its +-180 deg range makes it turn the long way
+#   round on the reach into the vise). Collision at 64: "forearm_link hits machine_wall_right"
+#   (x 0.08..0.16, y 0.24..0.52, reaching into the machine at a slant). No joint range binds.
+#   Rated TORQUE does not bind with 10 kg: at most 96% on shoulder_lift.
 #
 # Commands: baseplace evaluate examples/ur10e_machine_tending.yaml --base 0 0.2 0.5 0
 #           baseplace solve | compare | map examples/ur10e_machine_tending.yaml [--method grid]
@@ -94,3 +94,17 @@ search:
   z: 0.5
   yaw: "-180:90:90"
 method: pacs
+cell:                          # what the arm must not touch (1 cm clearance); figures draw it
+  floor: 0.0
+  clearance: 0.01
+  base_footprint: {radius: 0.2}   # the stand's 0.4 m plate
+  obstacles:
+    - {name: table, box: [0.6, 0.8, 0.7], position: [0.9, 0.0, 0.35]}        # top at 0.70 m
+    - {name: machine_wall_left, box: [0.6, 0.05, 2.0], position: [-0.7, 0.825, 1.0]}
+    - {name: machine_wall_right, box: [0.6, 0.05, 2.0], position: [0.7, 0.825, 1.0]}
+    - {name: machine_sill, box: [0.8, 0.05, 0.6], position: [0.0, 0.825, 0.3]}   # door from 0.6 m
+    - {name: machine_lintel, box: [0.8, 0.05, 0.5], position: [0.0, 0.825, 1.75]}  # ... to 1.5 m
+    - {name: machine_bed, box: [1.0, 0.6, 0.6], position: [0.0, 1.2, 0.3]}
+    - {name: vise, box: [0.25, 0.15, 0.12], position: [0.0, 1.15, 0.66]}     # jaws' top at 0.72 m
+  keep_out:
+    - {name: operator_aisle, box: [1.0, 2.0, 0.05], position: [-1.0, 0.2, 0.025]}  # x < -0.5

@@ -8,6 +8,7 @@ whatever the sampling, and the task file's ``cell:``.
 from __future__ import annotations
 
 import dataclasses
+import json
 import textwrap
 from pathlib import Path
 
@@ -160,12 +161,16 @@ def test_self_collision_pairs_leave_out_adjacent_always_and_never_touching_links
     )
     assert len(ignored) < len(pairs)
     with pytest.raises(ValueError, match="unknown link 'elbow'"):
-        self_collision_pairs(UR5E.chain, UR5E.collision, UR5E.position_limits, check=(("elbow", "base_link"),))
+        self_collision_pairs(
+            UR5E.chain, UR5E.collision, UR5E.position_limits, check=(("elbow", "base_link"),)
+        )
 
 
 def test_the_arm_folded_onto_its_own_base_is_a_self_collision():
     # the paper arm's wrist centre inside its own column
-    task = Task((Move([0.05, 0.0, 0.5], [0.5, 0.0, 0.5]),), cell=Cell(self_collision_check=(("column", "wrist_1"),)))
+    task = Task(
+        (Move([0.05, 0.0, 0.5], [0.5, 0.0, 0.5]),), cell=Cell(self_collision_check=(("column", "wrist_1"),))
+    )
     evaluation = evaluate(PAPER, task, np.zeros((1, 3)))
     assert evaluation.reason[0] == Reason.COLLISION
     text = evaluation.reason_text(0)
@@ -219,7 +224,8 @@ def test_the_task_file_cell_reads_every_field():
 )
 def test_a_malformed_obstacle_names_its_field(change, field, words):
     text = CELL_TASK.replace(
-        "- {name: table, box: [1.2, 0.8, 0.75], position: [0.9, 0, 0.375], rpy_deg: [0, 0, 90]}", f"- {change}"
+        "- {name: table, box: [1.2, 0.8, 0.75], position: [0.9, 0, 0.375], rpy_deg: [0, 0, 90]}",
+        f"- {change}",
     )
     with pytest.raises(TaskFileError) as caught:
         parse_task_text(text)
@@ -247,3 +253,85 @@ def test_shipped_examples_with_cells_load():
         loaded = load_task_file(path)
         if loaded.task.cell is not None:
             assert loaded.task.cell.obstacles or loaded.task.cell.floor_z is not None, path.name
+
+
+URDF = """<robot name="two">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0.25 0 0"/><geometry><cylinder radius="0.04" length="0.5"/></geometry></collision>
+    <collision><geometry><mesh filename="package://nowhere/arm.stl"/></geometry></collision>
+    <collision><geometry><sphere radius="-1"/></geometry></collision>
+  </link>
+  <link name="tip">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="10" velocity="3"/></joint>
+  <joint name="j2" type="revolute"><parent link="arm"/><child link="tip"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="3"/></joint>
+</robot>"""
+
+
+def test_urdf_collision_elements_become_capsules_and_flaws_are_warnings(tmp_path):
+    from baseplace.io.urdf.elements import RobotFileWarning
+    from baseplace.io.urdf.read import load_urdf
+
+    path = tmp_path / "two.urdf"
+    path.write_text(URDF)
+    with pytest.warns(RobotFileWarning) as caught:
+        robot = load_urdf(path)
+    messages = [str(w.message) for w in caught]
+    assert any("<collision> 3 left out" in m and "positive" in m for m in messages), messages
+    assert any("collision meshes left out: arm (package://nowhere/arm.stl: not found)" in m for m in messages)
+    assert any("no <collision> geometry on tip" in m for m in messages)
+    caps = robot.collision
+    assert caps.body_names == ("base", "arm", "tip")
+    arm = np.flatnonzero(caps.body == 1)
+    assert len(arm) == 1  # the cylinder; the mesh and the bad sphere are left out
+    ends = np.sort([caps.a[arm[0]], caps.b[arm[0]]], axis=0)
+    # the cylinder's axis is its local z, 0.25 m out along the link's x
+    np.testing.assert_allclose(np.sort(np.linalg.norm(ends - [0.25, 0, 0], axis=1)), [0.25, 0.25], atol=1e-12)
+    assert caps.radius[arm[0]] == pytest.approx(0.04)
+    base = np.flatnonzero(caps.body == 0)
+    assert caps.radius[base[0]] == pytest.approx(0.5 * np.hypot(0.2, 0.1))  # holds the box's corners
+
+
+def test_an_obstacle_over_every_base_is_refused_naming_it(tmp_path, capsys):
+    path = tmp_path / "covered.yaml"
+    path.write_text(
+        CELL_TASK.replace("position: [0.9, 0, 0.375], rpy_deg: [0, 0, 90]", "position: [0, 0, 0]")
+    )
+    assert main(["solve", str(path), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0, err
+    assert "covered.yaml: cell: no base can do this task" in err and "the pedestal stands in table" in err
+
+
+def test_evaluate_prints_the_smallest_clearance_and_where(tmp_path, capsys):
+    path = tmp_path / "cell.yaml"
+    path.write_text(CELL_TASK.replace("position: [0.9, 0, 0.375]", "position: [0.9, 3.0, 0.375]"))
+    assert main(["evaluate", str(path), "--base", "0.4", "0", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "Base: smallest clearance " in out and " m: upper_arm to fixture in move 1 at t = 1.00 s" in out, (
+        out
+    )
+    shown = float(out.split("Base: smallest clearance ")[1].split(" m")[0])
+    # the same distance by hand: the upper arm's capsule at the goal against the fixture sphere
+    loaded = parse_task_text(path.read_text())
+    at_goal = evaluate(loaded.robot, loaded.task, np.array([[0.4, 0.0, 0.0]])).q_goal[0, 0]
+    frames = loaded.robot.forward_kinematics(at_goal).frames
+    caps = loaded.robot.collision
+    (c,) = np.flatnonzero(np.array(caps.body_names)[caps.body] == "upper_arm")
+    frame = frames[caps.body[c] - 1]
+    a, b = (frame[:3, :3] @ end + frame[:3, 3] + [0.4, 0, 0] for end in (caps.a[c], caps.b[c]))
+    centre = np.array([0.6, -0.4, 0.9])
+    u = np.clip((centre - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
+    by_hand = np.linalg.norm(a + u * (b - a) - centre) - 0.15 - caps.radius[c]
+    assert shown == pytest.approx(by_hand, abs=6e-4)  # printed to the millimetre
+    assert main(["evaluate", str(path), "--base", "0.4", "-0.4", "0", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert (
+        document["feasible"] is False and document["reason"] == "column hits fixture in move 1 at t = 0.00 s"
+    )
+    assert document["clearance_m"] < 0.01

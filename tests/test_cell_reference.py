@@ -27,11 +27,12 @@ import pinocchio as pin
 import pytest
 import trimesh
 from helpers import example_robot_data
+from scipy.optimize import linear_sum_assignment
 
 from baseplace.cell_check import CellCheck
 from baseplace.io.urdf.collision import resolve_mesh
 from baseplace.io.urdf.read import load_urdf
-from baseplace.kernels.clearance import FLOOR, body_poses, feature_distances
+from baseplace.kernels.clearance import FLOOR, NOTHING, body_poses, feature_distances
 from baseplace.model.cell import Cell, Solid
 from baseplace.model.collision import chain_arrays
 from baseplace.model.robot import RobotModel
@@ -218,7 +219,8 @@ def kernel_distances(arm: Arm, ends: np.ndarray, cell: tuple) -> tuple[np.ndarra
     on_floor = np.array(caps.arrays()[4])
     distance = np.full(len(caps) + len(cell[6]), np.nan)
     nearest = np.full(len(caps), 12345, dtype=np.int64)
-    feature_distances(ends, radius, on_floor, cell, distance, nearest)
+    exact = np.full(len(caps), np.inf)  # no bound stands in for a distance
+    feature_distances(ends, radius, on_floor, cell, distance, nearest, exact)
     return distance, nearest
 
 
@@ -289,15 +291,23 @@ def test_capsule_kinematics_match_pinocchio(arm: Arm) -> None:
 
 
 def test_feature_distances_match_coal(arm: Arm) -> None:
-    """Capsule-obstacle (nearest of all, and one at a time), capsule-floor and capsule-capsule
-    distances of the kernel against coal: equal where coal sees separation, same verdict where
-    not."""
+    """Capsule-obstacle (the nearest of all as CellCheck hands the cell over, and each obstacle
+    alone), capsule-floor and capsule-capsule distances of the kernel against coal: equal where
+    coal sees separation, the same verdict where it sees contact; capsule-capsule equal in
+    overlap too (both sides are the segments' distance less the radii). What each capsule nears
+    is the obstacle or floor coal finds nearest, and the floor is never checked against the base."""
     caps = arm.robot.collision
     n_caps = len(caps)
     rng = np.random.default_rng(7)
     all_pairs = non_adjacent_pairs(caps.body)
     floor = coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)  # solid below z = 0, moved to floor_z
-    errors: dict[str, list[float]] = {"nearest": [], "single": [], "self": []}
+    errors: dict[str, list[float]] = {
+        "nearest": [],
+        "single": [],
+        "floor": [],
+        "self": [],
+        "self_overlap": [],
+    }
     penetrating_mismatch: list[str] = []
     counts = {
         "separated": 0,
@@ -333,6 +343,8 @@ def test_feature_distances_match_coal(arm: Arm) -> None:
         def compare(what: str, got: np.ndarray, want: np.ndarray, context: str) -> None:
             separated = want > SEPARATED_M
             errors[what] += list(np.abs(got - want)[separated])
+            if what == "self":  # two capsules: both sides compute the same signed distance
+                errors["self_overlap"] += list(np.abs(got - want)[~separated])
             for i in np.flatnonzero(want < -SEPARATED_M):
                 if not got[i] < 0:
                     penetrating_mismatch.append(f"{context} #{i}: kernel {got[i]:.3g}, coal {want[i]:.3g}")
@@ -358,6 +370,14 @@ def test_feature_distances_match_coal(arm: Arm) -> None:
         nearest_checked += int(clear.sum())
         counts["floor_nearest"] += int(np.sum(codes[clear] == FLOOR))
         counts["floor_penetrating"] += int(np.sum((ref_floor < -SEPARATED_M) & (caps.body > 0)))
+        # the floor alone: every capsule but the base's
+        kind, size, rotation, position, active = check._kernel_cell[:5]
+        floor_only = (kind, size, rotation, position, np.zeros_like(active), floor_z, self_pairs[:0])
+        distance, nearest = kernel_distances(arm, ends, floor_only)
+        moving = caps.body > 0
+        compare("floor", distance[moving], ref_floor[moving], f"configuration {k} floor, capsule")
+        assert np.all(np.isposinf(distance[~moving])) and np.all(nearest[~moving] == NOTHING)
+        assert np.all(nearest[moving] == FLOOR)
         # each obstacle alone, and every pair of capsules on bodies that are not adjacent
         for o in range(len(obstacles)):
             distance, nearest = kernel_distances(arm, ends, one_active(check._kernel_cell, o, all_pairs))
@@ -370,7 +390,6 @@ def test_feature_distances_match_coal(arm: Arm) -> None:
     assert not penetrating_mismatch, penetrating_mismatch[:10]
     for what, values in errors.items():
         assert values, what
-        print(what, len(values), max(values))
         assert max(values) < 1e-6, f"{what}: kernel differs from coal by up to {max(values):.3g} m"
     # the interesting cases occur: hits and misses of every kind
     assert counts["separated"] > 500 and counts["penetrating"] > 200, counts
@@ -444,78 +463,70 @@ def world_points(element: Element, frames: dict[str, np.ndarray]) -> np.ndarray:
 
 
 def match_elements(arm: Arm, elements: list[Element]) -> list[int]:
-    """The capsule that holds each element at q = 0: one capsule per element, on the element's
-    link's body (a perfect matching of elements to covering capsules, found by augmenting paths;
-    the capsules' order is baseplace's business)."""
+    """The capsule of each element (-1 for none): on the element's link's body, one capsule per
+    element, the assignment that leaves the fewest points outside at q = 0 (the capsules' order
+    within a body is baseplace's business, so it is not relied on)."""
     caps = arm.robot.collision
     q0 = np.zeros(arm.robot.chain.n_joints)
     frames, ends = arm.pin_frames(q0), arm.capsule_ends(arm.body_poses(q0))
-    covers = []
-    for e in elements:
-        points, body = world_points(e, frames), arm.body_of_link(e.link)
-        excess = {
-            int(c): segment_excess(points, ends[c, 0], ends[c, 1], float(caps.radius[c]))
-            for c in np.flatnonzero(caps.body == body)
-        }
-        covers.append([c for c, x in excess.items() if x <= 1e-9])
-        assert covers[-1], f"{e.link} <collision> {e.index + 1}: no capsule of its body holds it ({excess})"
-    owner: dict[int, int] = {}
-
-    def assign(e: int, seen: set[int]) -> bool:
-        for c in covers[e]:
-            if c not in seen:
-                seen.add(c)
-                if c not in owner or assign(owner[c], seen):
-                    owner[c] = e
-                    return True
-        return False
-
-    for e in range(len(elements)):
-        assert assign(e, set()), f"{elements[e].link}: its capsules hold another element"
     match = [-1] * len(elements)
-    for c, e in owner.items():
-        match[e] = c
+    for body in range(len(caps.body_names)):
+        mine = [i for i, e in enumerate(elements) if arm.body_of_link(e.link) == body]
+        theirs = np.flatnonzero(caps.body == body)
+        excess = np.array(
+            [
+                [
+                    segment_excess(world_points(elements[i], frames), *ends[c], float(caps.radius[c]))
+                    for c in theirs
+                ]
+                for i in mine
+            ]
+        ).reshape(len(mine), len(theirs))
+        # covering first (a point outside costs a lot), then the tightest
+        rows, cols = linear_sum_assignment(1e6 * np.maximum(excess, 0.0) + excess)
+        for r, c in zip(rows, cols, strict=True):
+            match[mine[r]] = int(theirs[c])
     return match
 
 
 @pytest.fixture(scope="module")
 def elements(arm: Arm) -> tuple[list[Element], list[int]]:
     found = read_elements(arm.path)
-    caps = arm.robot.collision
-    # one capsule per element, on the body of the element's link
-    per_body = np.bincount([arm.body_of_link(e.link) for e in found], minlength=len(caps.body_names))
-    np.testing.assert_array_equal(per_body, np.bincount(caps.body, minlength=len(caps.body_names)))
-    assert sum(1 for e in found if isinstance(e.shape, coal.BVHModelOBBRSS)) >= 7
     return found, match_elements(arm, found)
 
 
 def test_capsules_hold_collision_meshes(arm: Arm, elements: tuple[list[Element], list[int]]) -> None:
-    """Every vertex of every collision mesh (and every corner of every box) lies inside its capsule,
-    at every configuration."""
+    """One capsule per ``<collision>`` element, on its link's body, and every vertex of every
+    collision mesh (every corner of every box) inside its capsule, at q = 0 and at random
+    configurations; the capsule no larger than it needs (its farthest point on the surface)."""
     found, match = elements
     caps = arm.robot.collision
-    worst = -np.inf
-    snug = []
-    for q in arm.configurations[:10]:
-        frames, ends = arm.pin_frames(q), arm.body_poses(q)
-        ends = arm.capsule_ends(ends)
+    assert sum(1 for e in found if isinstance(e.shape, coal.BVHModelOBBRSS)) >= 7, "the meshes were read"
+    per_body = np.bincount([arm.body_of_link(e.link) for e in found], minlength=len(caps.body_names))
+    np.testing.assert_array_equal(per_body, np.bincount(caps.body, minlength=len(caps.body_names)))
+    assert -1 not in match and len(set(match)) == len(found), match
+    outside, snug = [], []
+    for k, q in enumerate([np.zeros(arm.robot.chain.n_joints), *arm.configurations[:10]]):
+        frames, ends = arm.pin_frames(q), arm.capsule_ends(arm.body_poses(q))
         for e, c in zip(found, match, strict=True):
             excess = segment_excess(world_points(e, frames), ends[c, 0], ends[c, 1], float(caps.radius[c]))
-            worst = max(worst, excess)
+            if excess > 1e-9:
+                outside.append(f"configuration {k}, {e.link} <collision> {e.index + 1}: {excess:.3g} m out")
             snug.append(excess)
-    assert worst <= 1e-9, f"a point lies {worst:.3g} m outside its capsule"
-    # the capsules are not loose for nothing: the farthest point touches its capsule's surface
-    assert np.max(np.abs(snug)) < 1e-6, "a capsule is larger than its element needs in radius or length"
+    assert not outside, outside[:10]
+    # not loose for nothing: each element's farthest point lies on its capsule's surface
+    assert np.max(np.abs(snug)) < 1e-6, "a capsule is larger than its element needs"
 
 
 def test_mesh_distances_bound_capsule_distances(arm: Arm, elements: tuple[list[Element], list[int]]) -> None:
     """For random obstacles near the meshes, coal's distance of the real mesh is never below the
     kernel's distance of its capsule, and a mesh that touches an obstacle has a capsule that does."""
     found, match = elements
+    assert -1 not in match
     rng = np.random.default_rng(11)
     none = np.zeros((0, 2), dtype=np.int64)
     below, missed = [], []
-    slack, touching, near, caught = [], 0, 0, 0
+    slack, slack_distance, touching, near, caught = [], [], 0, 0, 0
     for k, q in enumerate(arm.configurations):
         frames, ends = arm.pin_frames(q), arm.capsule_ends(arm.body_poses(q))
         obstacles = []
@@ -543,6 +554,7 @@ def test_mesh_distances_bound_capsule_distances(arm: Arm, elements: tuple[list[E
                         below.append(f"{what}: mesh {mesh_distance:.6g} m, capsule {mine:.6g} m")
                     if mine > 0:
                         slack.append(mesh_distance - mine)
+                        slack_distance.append(mesh_distance)
                     else:
                         caught += 1  # the capsule touches, the mesh does not: the price of capsules
                     near += mesh_distance < 0.05
@@ -554,11 +566,15 @@ def test_mesh_distances_bound_capsule_distances(arm: Arm, elements: tuple[list[E
         caught,
         len(slack),
     )
+    slack_near = [x for x, d in zip(slack, slack_distance, strict=True) if d < 0.05]
     CONSERVATIVENESS[arm.name] = {
-        "samples": len(slack),
+        "separated": len(slack),
         "median_m": float(np.median(slack)),
         "max_m": float(np.max(slack)),
-        "touching": touching,
-        "capsule_only": caught,
+        "separated_within_5cm": len(slack_near),
+        "median_within_5cm_m": float(np.median(slack_near)),
+        "max_within_5cm_m": float(np.max(slack_near)),
+        "mesh_touching": touching,
+        "only_capsule_touching": caught,
     }
     print(f"\n{arm.name}: mesh distance - capsule distance: {CONSERVATIVENESS[arm.name]}")

@@ -436,3 +436,15 @@ def test_negative_mass_is_named():
 def test_missing_file_is_a_robot_file_error(tmp_path):
     with pytest.raises(RobotFileError, match="no such file"):
         load_urdf(tmp_path / "nope.urdf")
+
+
+@pytest.mark.parametrize("tilt", [1e-3, 1e-5, 1e-7, 1e-9, 1e-12])
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_axis_to_z_stays_orthonormal_next_to_the_z_axis(tilt, sign):
+    # an axis just off -z used to give det R = 1.096 at 1e-7 (1 + cos lost its digits)
+    axis = np.array([tilt, 0.5 * tilt, sign])
+    axis /= np.linalg.norm(axis)
+    turn = axis_to_z(axis)
+    np.testing.assert_allclose(turn @ turn.T, np.eye(3), atol=1e-15)
+    np.testing.assert_allclose(turn[:, 2], axis, atol=1e-15)
+    assert np.linalg.det(turn) == pytest.approx(1.0, abs=1e-15)

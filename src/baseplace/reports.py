@@ -75,11 +75,15 @@ def evaluation_record(ev: Evaluation, i: int, robot: RobotModel) -> dict[str, An
     index_ed, absolute_work_j, joint_work_j (per joint: signed work summed over the moves [J]),
     joint_energy_j (per joint energy entering E_t [J]), move_work_j (per move, per joint [J]),
     peak_torque_nm (per joint), peak_rate_deg_s (per joint), critic_joint (1-based),
-    critic_torque_nm, pacs_t, energy_joints (1-based), joint_names.
+    critic_torque_nm, pacs_t, energy_joints (1-based), joint_names; with a cell, clearance_m (the
+    smallest distance between a link and anything along the cycle) and nearest (where).
     """
     feasible = bool(ev.feasible[i])
     conf = int(ev.configuration[i])
+    clearance = float(ev.clearance_m[i]) if ev.geometry_names else math.nan
+    checked = {} if math.isnan(clearance) else {"clearance_m": clearance, "nearest": ev.contact_text(i, "to")}
     return {
+        **checked,
         **base_record(ev.bases[i]),
         "feasible": feasible,
         "reason": ev.reason_text(i, robot.joint_names),
@@ -165,6 +169,9 @@ def format_evaluations(records: Sequence[Mapping[str, Any]], titles: Sequence[st
     for t, r in zip(titles, records, strict=True):
         if not r["feasible"]:
             lines.append(f"{t}: infeasible, {r['reason']}")
+        elif "clearance_m" in r:
+            where = f": {r['nearest']}" if r["nearest"] else ""
+            lines.append(f"{t}: smallest clearance {r['clearance_m']:.3f} m{where}")
     return "\n".join(lines)
 
 

@@ -32,29 +32,35 @@
 # baseplace computes the dynamics once for bases that differ by their yaw alone, so it costs about
 # 2x the search time (0.5 s with the yaw fixed), not 4x.
 #
+# The cell (`cell:` below): the floor, the conveyor (belt at 0.65 m, from y = 0.35 on) with the
+# boxes queued behind the pick, the pallet with its first layer and the far half of the second,
+# and the pedestal's 0.3 m plate; links stay 1 cm clear of all of it. The task points are the
+# suction cup's; the cup itself is not part of the arm's geometry (it ends at the flange).
+#
 # What the search found (baseplace 2026-12-16, two runs on a 2-core machine shared with other work:
 # the times are the search itself, the command's wall time with start-up in brackets, both
-# without --out; the times with --out, which also draws the figures, are under Wall times):
+# without --out):
 # - Human base: E = 174.95 J per cycle, feasible (back-up-flip); the swings drive shoulder_pan at
 #   up to 174 deg/s, 97% of the UR5e's rated 180 deg/s; shoulder_lift peaks at 73.8 N m (49%).
-# - Exhaustive optimum (solve --method grid: 3,444 bases in 0.9-1.1 s [2.0-2.1 s]): (-0.27, -0.10,
+#   Nearest approach: 6.1 cm between forearm_link and wrist_2_link; the cell is further away.
+# - Exhaustive optimum (solve --method grid: 3,444 bases in 1.1-1.2 s [2.6-2.9 s]): (-0.27, -0.10,
 #   0.5), E = 155.93 J, 10.9% less than the human base (front-up-noflip; every yaw ties, the grid
 #   reports -180). shoulder_pan then peaks at 120 deg/s (67%), wrist_3 at 169 deg/s (94%). The map
 #   has two valleys, one either side of the conveyor-pallet line: x ~ -0.27 and x ~ +0.42
 #   ((0.42, 0, 0.5): 155.94 J, back-up-flip), with the infeasible shoulder_pan strip between them.
+#   The cell changes neither: no link comes within 1 cm of the conveyor or the pallet from any base
+#   the pedestal can stand on.
 # - PACS (default parameters): (0.42, 0, 0.5), yaw 90, E = 155.94 J (10.9% less; 0.009% above the
-#   optimum, in the other valley) after 209 distinct evaluations, 0.39-0.46 s [1.4-1.7 s].
+#   optimum, in the other valley) after 215 distinct evaluations, 0.45-0.94 s [1.6-2.2 s].
 # - PACS-T trades energy for shoulder torque: gamma = 1 (compare) finds (-0.06, -0.10, 0.5),
 #   162.39 J with 66.2 N m peak on shoulder_lift instead of the energy optimum's 78.7 N m.
-# - Feasible: 2,376 bases (69.0%). Out of reach: 616 (17.9%, the corners of the box). Rated SPEED
-#   binds at 452 (13.1%): wrist_3 at 308 (x -0.54..-0.36: it turns the swing plus the box's 90 deg;
-#   up to 7% over) and shoulder_pan at 144 (a strip x 0.03..0.12 across the conveyor-pallet line,
-#   where the swing nears 180 deg; up to 5% over), the same bases at every yaw. No joint range
-#   binds. Rated TORQUE never binds with 4 kg: at most 74% of shoulder_lift's 150 N m.
-# - Wall times: evaluate 1.0 s, solve grid 2.0-2.1 s, solve pacs 1.4-1.7 s, compare 5.7-5.8 s,
-#   map 4.6-5.9 s (it always writes its figure: to out/map without --out). With --out DIR (the
-#   figures; the grid also streams its costs into DIR/solve.sweep so that a stopped run resumes,
-#   at the same search time): solve grid 3.7 s, solve pacs 3.1-3.3 s, compare 8.0-9.6 s.
+# - Feasible: 2,208 bases (64.1%). The pedestal stands in the pallet at 148 bases (y = -0.2) and
+#   in the conveyor at 84 (y = 0.2). Out of reach: 552 (the corners of the box). Rated SPEED binds
+#   at 452 (13.1%): wrist_3 at 308 (x -0.54..-0.36: it turns the swing plus the box's 90 deg; up to
+#   7% over) and shoulder_pan at 144 (a strip x 0.03..0.12 across the conveyor-pallet line, where
+#   the swing nears 180 deg; up to 5% over), the same bases at every yaw. No joint range binds.
+#   Rated TORQUE never binds with 4 kg: at most 74% of shoulder_lift's 150 N m.
+# - Evaluate takes 1.5 s wall.
 #
 # Commands: baseplace evaluate examples/ur5e_palletizing.yaml --base 0 0 0.5 0
 #           baseplace solve | compare | map examples/ur5e_palletizing.yaml [--method grid]
@@ -84,3 +90,12 @@ search:
   z: 0.5
   yaw: "-180:90:90"
 method: pacs
+cell:                          # what the arm must not touch (1 cm clearance); figures draw it
+  floor: 0.0
+  clearance: 0.01
+  base_footprint: {radius: 0.15}  # the pedestal's 0.3 m plate
+  obstacles:
+    - {name: conveyor, box: [0.5, 1.65, 0.65], position: [0.0, 1.175, 0.325]}  # belt at 0.65 m
+    - {name: queued_boxes, box: [0.3, 1.2, 0.1], position: [0.0, 1.35, 0.70]}  # behind the pick
+    - {name: pallet_layer_1, box: [1.2, 0.8, 0.2], position: [0.15, -0.75, 0.10]}
+    - {name: pallet_far_half, box: [1.2, 0.4, 0.1], position: [0.15, -0.95, 0.25]}  # layer 2

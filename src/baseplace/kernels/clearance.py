@@ -46,24 +46,34 @@ def body_poses(
 ) -> None:
     """World poses of body 0 (the base) and bodies 1..n at joint positions ``q`` (n,), into
     ``rotation`` (n + 1, 3, 3) and ``translation`` (n + 1, 3): the chain's placement, then the
-    joint's motion about or along its local z."""
+    joint's motion about or along its local z. Written out element by element: it runs at every
+    sample of every path, where a small matrix product's call costs more than its arithmetic."""
     rotation[0] = base_rotation
     translation[0] = base_translation
     for i in range(q.shape[0]):
-        r_parent, p_parent = rotation[i], translation[i]
-        r = r_parent @ joint_rotation[i]
-        p = p_parent + r_parent @ joint_translation[i]
         x = q[i] + joint_offset[i]
-        if joint_type[i] == PRISMATIC:
-            p = p + r[:, 2] * x
-        else:
-            c, s = np.cos(x), np.sin(x)
-            for row in range(3):
-                a, b = r[row, 0], r[row, 1]
-                r[row, 0] = a * c + b * s
-                r[row, 1] = b * c - a * s
-        rotation[i + 1] = r
-        translation[i + 1] = p
+        c, s = np.cos(x), np.sin(x)
+        prismatic = joint_type[i] == PRISMATIC
+        for row in range(3):
+            p = translation[i, row]
+            for k in range(3):
+                p += rotation[i, row, k] * joint_translation[i, k]
+            placed = (0.0, 0.0, 0.0)
+            r0 = rotation[i, row, 0] * joint_rotation[i, 0, 0] + rotation[i, row, 1] * joint_rotation[i, 1, 0]
+            r0 += rotation[i, row, 2] * joint_rotation[i, 2, 0]
+            r1 = rotation[i, row, 0] * joint_rotation[i, 0, 1] + rotation[i, row, 1] * joint_rotation[i, 1, 1]
+            r1 += rotation[i, row, 2] * joint_rotation[i, 2, 1]
+            r2 = rotation[i, row, 0] * joint_rotation[i, 0, 2] + rotation[i, row, 1] * joint_rotation[i, 1, 2]
+            r2 += rotation[i, row, 2] * joint_rotation[i, 2, 2]
+            placed = (r0, r1, r2)
+            if prismatic:
+                rotation[i + 1, row, 0], rotation[i + 1, row, 1] = placed[0], placed[1]
+                p += placed[2] * x
+            else:  # turned by x about the local z
+                rotation[i + 1, row, 0] = placed[0] * c + placed[1] * s
+                rotation[i + 1, row, 1] = placed[1] * c - placed[0] * s
+            rotation[i + 1, row, 2] = placed[2]
+            translation[i + 1, row] = p
 
 
 @numba.njit(cache=True, nogil=True)
@@ -77,17 +87,21 @@ def _capsule_ends(
 ) -> None:
     """Both ends of every capsule in the world (C, 2, 3) from the bodies' poses."""
     for c in range(body.shape[0]):
-        r, p = rotation[body[c]], translation[body[c]]
-        ends[c, 0] = p + r @ a[c]
-        ends[c, 1] = p + r @ b[c]
+        i = body[c]
+        for row in range(3):
+            pa = pb = translation[i, row]
+            for k in range(3):
+                pa += rotation[i, row, k] * a[c, k]
+                pb += rotation[i, row, k] * b[c, k]
+            ends[c, 0, row], ends[c, 1, row] = pa, pb
 
 
 @numba.njit(cache=True, nogil=True)
-def _bound_sphere(ends: FloatArray, radius: FloatArray, c: int) -> tuple[FloatArray, float]:
-    """Centre and radius of a sphere holding capsule ``c``: a cheap lower bound first."""
-    centre = 0.5 * (ends[c, 0] + ends[c, 1])
-    half = 0.5 * np.sqrt(np.sum((ends[c, 1] - ends[c, 0]) ** 2))
-    return centre, half + radius[c]
+def _into_frame(rotation: FloatArray, translation: FloatArray, p: FloatArray, out: FloatArray) -> None:
+    """:func:`~.distance.to_frame` into ``out`` (3,): no allocation at every sample."""
+    x, y, z = p[0] - translation[0], p[1] - translation[1], p[2] - translation[2]
+    for i in range(3):
+        out[i] = rotation[0, i] * x + rotation[1, i] * y + rotation[2, i] * z
 
 
 @numba.njit(cache=True, nogil=True)
@@ -98,27 +112,43 @@ def feature_distances(
     cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
     distance: FloatArray,
     nearest: np.ndarray,
+    enough: FloatArray,
 ) -> None:
     """The distance of every *feature* at one pose, into ``distance`` (C + S,): for each capsule
     (world ends (C, 2, 3)) the nearest of the active obstacles and the floor (the floor only for
     capsules ``on_floor``), then for each self pair (S, 2) its two capsules; ``nearest`` (C,) gets
-    what each capsule nears (an obstacle's index, :data:`FLOOR`, or :data:`NOTHING`). An obstacle
-    whose bounding-sphere bound is beyond the capsule's best so far is not computed exactly."""
+    what each capsule nears (an obstacle's index, :data:`FLOOR`, or :data:`NOTHING`).
+
+    An obstacle is first bounded by the sphere holding the capsule: it is left out when that
+    bound is beyond the capsule's best so far, and the bound stands in for the distance when it
+    is at least ``enough`` (C,) (a distance no interval of the move can fall short of). Below
+    that, and always for the floor and self pairs, the distance is exact."""
     kind, size, rotation, translation, active, floor_z, pairs = cell
     n_capsules = ends.shape[0]
+    local = np.empty((3, 3))  # the capsule's centre and ends in an obstacle's frame
     for c in range(n_capsules):
         best, code = np.inf, NOTHING
         if on_floor[c] and np.isfinite(floor_z):
             best, code = min(ends[c, 0, 2], ends[c, 1, 2]) - floor_z - radius[c], FLOOR
-        centre, reach = _bound_sphere(ends, radius, c)
+        half = 0.0
+        for k in range(3):
+            local[2, k] = 0.5 * (ends[c, 0, k] + ends[c, 1, k])  # the bounding sphere's centre
+            half += (ends[c, 1, k] - ends[c, 0, k]) ** 2
+        reach = 0.5 * np.sqrt(half) + radius[c]
         for o in range(kind.shape[0]):
             if not active[o]:
                 continue
             rot, pos = rotation[o], translation[o]
-            if point_shape_distance(kind[o], size[o], to_frame(rot, pos, centre)) - reach >= best:
+            _into_frame(rot, pos, local[2], local[0])
+            bound = point_shape_distance(kind[o], size[o], local[0]) - reach
+            if bound >= best:
+                continue  # the bounding sphere is further than the best already
+            if bound >= enough[c]:
+                best, code = bound, o
                 continue
-            a, b = to_frame(rot, pos, ends[c, 0]), to_frame(rot, pos, ends[c, 1])
-            d = segment_shape_distance(kind[o], size[o], a, b)[0] - radius[c]
+            _into_frame(rot, pos, ends[c, 0], local[0])
+            _into_frame(rot, pos, ends[c, 1], local[1])
+            d = segment_shape_distance(kind[o], size[o], local[0], local[1])[0] - radius[c]
             if d < best:
                 best, code = d, o
         distance[c], nearest[c] = best, code
@@ -137,21 +167,24 @@ def _sample(
     base: tuple[FloatArray, FloatArray],
     capsules: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray],
     cell: tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray, float, np.ndarray],
-    work: tuple[FloatArray, FloatArray, FloatArray, FloatArray, np.ndarray],
+    work: tuple[FloatArray, FloatArray, FloatArray, FloatArray, np.ndarray, FloatArray],
     margin: FloatArray,
     distance: FloatArray,
 ) -> tuple[float, float, int, int]:
     """:func:`feature_distances` at the point ``s`` of the path (the profile's progress, 0..1),
     into ``distance``. Returns, for the feature nearest its margin (F,), the distance less the
     margin, the distance, its capsule and what it nears (``SELF - c`` for capsule ``c``)."""
-    q, rotation, translation, ends, nearest = work
+    q, rotation, translation, ends, nearest, enough = work
     for j in range(q.shape[0]):
         q[j] = q_start[j] + delta[j] * s
     body_poses(chain[0], chain[1], chain[2], chain[3], base[0], base[1], q, rotation, translation)
     body, a, b, radius, on_floor = capsules
     _capsule_ends(rotation, translation, body, a, b, ends)
-    feature_distances(ends, radius, on_floor, cell, distance, nearest)
-    f = int(np.argmin(distance - margin))
+    feature_distances(ends, radius, on_floor, cell, distance, nearest, enough)
+    f = 0
+    for g in range(1, distance.shape[0]):
+        if distance[g] - margin[g] < distance[f] - margin[f]:
+            f = g
     n_capsules = ends.shape[0]
     if f < n_capsules:
         return distance[f] - margin[f], distance[f], f, nearest[f]
@@ -226,7 +259,15 @@ def cycle_clearance(
     local_cell = (kind, size, rot, pos, active, floor_z, pairs)
     n_capsules, n_features = capsules[0].shape[0], weights.shape[0]
     nearest = np.empty(n_capsules, dtype=np.int64)
-    work = (np.empty(n), np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)), np.empty((n_capsules, 2, 3)), nearest)
+    enough = np.empty(n_capsules)
+    work = (
+        np.empty(n),
+        np.empty((n + 1, 3, 3)),
+        np.empty((n + 1, 3)),
+        np.empty((n_capsules, 2, 3)),
+        nearest,
+        enough,
+    )
     frame = (rotation, origin)
     best = (np.inf, np.inf, -1, NOTHING, -1, 0.0)
     steps = progress.shape[0] - 1
@@ -241,6 +282,8 @@ def cycle_clearance(
             sweep[f] = 0.0
             for j in range(n):
                 sweep[f] += abs(delta[m, j]) * weights[f, j]
+        for c in range(n_capsules):  # beyond this, a distance passes every interval of the move
+            enough[c] = margin[c] + 0.5 * sweep[c]
         users[:] = 0
         for slot, u in ((0, 0.0), (1, 1.0)):
             args = (chain, frame, capsules, local_cell, work, margin, sampled[slot])

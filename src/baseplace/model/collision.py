@@ -4,7 +4,9 @@ Body 0 is the base (it stands on the floor or its pedestal and is never checked 
 floor); body ``i`` is the one joint ``i`` moves. A robot without stated geometry gets its
 *skeleton*: in each body, a capsule from the body's origin along its own x to the foot of the next
 joint's offset, and one from there to the next joint (the ``a`` and ``d`` of a modified-DH row),
-of one radius; the last body's capsules reach the tool point.
+of one radius per body; the last body's capsules reach the tool point. A body with no length of
+its own (the bodies of a spherical wrist) has no capsule: the sphere that ends its parent's
+last capsule covers it, if the parent's radius is the larger.
 """
 
 from __future__ import annotations
@@ -97,8 +99,12 @@ def skeleton(chain: Chain, radii: ArrayLike, body_names: tuple[str, ...], source
     for i, end in enumerate(reaches):
         foot = np.array([end[0], 0.0, 0.0])
         pieces = [(np.zeros(3), foot), (foot, np.asarray(end))]
+        # a body with no length of its own (a wrist's) is covered by the sphere that ends its
+        # parent's last capsule at its origin, with the parent's radius
         kept = [(p, q) for p, q in pieces if np.linalg.norm(q - p) >= _SHORTEST_M]
-        for p, q in kept or [(np.zeros(3), np.zeros(3))]:
+        if not kept and i == 0:
+            kept = [(np.zeros(3), np.zeros(3))]
+        for p, q in kept:
             body.append(i)
             a.append(p)
             b.append(q)

@@ -9,25 +9,102 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from numpy.typing import ArrayLike
 
+from ..model.cell import Solid
 from ._common import COLOURS, new_figure
+
+#: Colours of the cell: obstacles, keep-out zones, the floor.
+_OBSTACLE, _KEEP_OUT, _FLOOR = "#8c6d46", "#d62728", "0.6"
+
+
+def solid_faces(solid: Solid, segments: int = 24) -> list[np.ndarray]:
+    """The faces of a solid as polygons in the world, each (k, 3) [m], for drawing."""
+    if solid.kind == "box":
+        h = solid.size
+        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+        quads = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
+        local = [corners[list(q)] for q in quads]
+    elif solid.kind == "cylinder":
+        r, half = solid.size[0], solid.size[1]
+        t = np.linspace(0.0, 2 * np.pi, segments + 1)
+        ring = np.stack([r * np.cos(t), r * np.sin(t), np.zeros_like(t)], axis=-1)
+        low, high = ring - [0, 0, half], ring + [0, 0, half]
+        local = [np.array([low[i], low[i + 1], high[i + 1], high[i]]) for i in range(segments)]
+        local += [low[:-1], high[:-1]]
+    else:
+        r = solid.size[0]
+        lat = np.linspace(0.0, np.pi, segments // 2 + 1)
+        lon = np.linspace(0.0, 2 * np.pi, segments + 1)
+        point = np.stack(
+            [
+                r * np.sin(lat)[:, None] * np.cos(lon)[None],
+                r * np.sin(lat)[:, None] * np.sin(lon)[None],
+                r * np.cos(lat)[:, None] * np.ones_like(lon)[None],
+            ],
+            axis=-1,
+        )
+        local = [
+            np.array([point[i, j], point[i, j + 1], point[i + 1, j + 1], point[i + 1, j]])
+            for i in range(len(lat) - 1)
+            for j in range(len(lon) - 1)
+        ]
+    return [face @ solid.rotation.T + solid.position for face in local]
+
+
+def _draw_cell(
+    ax: object, obstacles: Sequence[Solid], keep_out: Sequence[Solid], floor_z: float | None, span: np.ndarray
+) -> list[Line2D]:
+    """Draw the cell's solids and floor on a 3-D axes; their legend entries."""
+    from matplotlib.patches import Patch
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    handles: list[Line2D] = []
+    for solids, colour, alpha, label in (
+        (obstacles, _OBSTACLE, 0.12, "obstacle"),
+        (keep_out, _KEEP_OUT, 0.15, "keep-out zone"),
+    ):
+        for solid in solids:
+            faces = Poly3DCollection(
+                solid_faces(solid), facecolor=colour, edgecolor=colour, alpha=alpha, lw=0.3
+            )
+            ax.add_collection3d(faces)  # type: ignore[attr-defined]
+            top = solid.position + [0.0, 0.0, float(np.abs(solid.rotation @ solid.size).max())]
+            ax.text(*top, solid.name, fontsize=8, color=colour)  # type: ignore[attr-defined]
+        if solids:
+            handles.append(Patch(facecolor=colour, alpha=alpha + 0.2, label=label))  # type: ignore[arg-type]
+    if floor_z is not None:
+        (x0, y0), (x1, y1) = span[0, :2], span[1, :2]
+        quad = np.array([[x0, y0, floor_z], [x1, y0, floor_z], [x1, y1, floor_z], [x0, y1, floor_z]])
+        ax.add_collection3d(Poly3DCollection([quad], facecolor=_FLOOR, alpha=0.2))  # type: ignore[attr-defined]
+        handles.append(Patch(facecolor=_FLOOR, alpha=0.4, label=f"floor (z = {floor_z:g} m)"))  # type: ignore[arg-type]
+    return handles
 
 
 def plot_arm_3d(
-    placements: Sequence[tuple[str, ArrayLike, ArrayLike, ArrayLike]],
+    placements: Sequence[
+        tuple[str, ArrayLike, ArrayLike, ArrayLike] | tuple[str, ArrayLike, ArrayLike, ArrayLike, ArrayLike]
+    ],
     task_points: ArrayLike,
     *,
     title: str = "",
+    obstacles: Sequence[Solid] = (),
+    keep_out: Sequence[Solid] = (),
+    floor_z: float | None = None,
 ) -> Figure:
     """A 3-D view of each placement.
 
     Parameters
     ----------
-    placements : sequence of (label, base (d,), joints_xyz (P, k, 3), tool_path (m, 3))
+    placements : sequence of (label, base (d,), joints_xyz (P, k, 3), tool_path (m, 3)[, links (P, C, 2, 3)])
         ``joints_xyz[p]`` are the points along the arm (base, joint frames, tool) in the world [m]
         at the p-th key pose (each move's start, then the last goal); ``tool_path`` is the tool
-        point along the cycle.
+        point along the cycle; ``links``, when given, the ends of the collision capsules' segments
+        at the same poses, drawn as the arm (the joint frames then as dots).
     task_points : array-like, shape (P, 3)
         The task's points in the world (P_A, P_B, ...).
+    obstacles, keep_out : sequence of Solid
+        The cell's solids, drawn translucent (keep-out zones in red).
+    floor_z : float, optional
+        The floor's height [m], drawn as a grey plane.
     """
     figure = new_figure(8.5, 7.0)
     if title:
@@ -36,13 +113,27 @@ def plot_arm_3d(
     pts = np.asarray(task_points, dtype=float)
     everything = [pts]
     handles = []
-    for k, (label, base, joints_xyz, tool_path) in enumerate(placements):
+    for k, (label, base, joints_xyz, tool_path, *links) in enumerate(placements):
         colour = COLOURS[k % len(COLOURS)]
         arm = np.asarray(joints_xyz, dtype=float)
         path = np.asarray(tool_path, dtype=float)
         b = np.asarray(base, dtype=float)
         for p, pose in enumerate(arm):
             style = "-" if p == 0 else "--"
+            if links:
+                for a_end, b_end in np.asarray(links[0], dtype=np.float64)[p]:
+                    seg = np.stack([a_end, b_end])
+                    ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], style, color=colour, linewidth=3.0)
+                ax.plot(
+                    pose[:, 0],
+                    pose[:, 1],
+                    pose[:, 2],
+                    linestyle="none",
+                    color=colour,
+                    marker="o",
+                    markersize=3,
+                )
+                continue
             ax.plot(
                 pose[:, 0],
                 pose[:, 1],
@@ -86,6 +177,8 @@ def plot_arm_3d(
         Line2D([], [], color="0.3", linestyle=":", linewidth=1.6, label="tool path"),
         Line2D([], [], color="k", marker="*", linestyle="none", markersize=12, label="task points"),
     ]
+    for solid in (*obstacles, *keep_out):
+        everything.append(np.vstack(solid_faces(solid, segments=8)))
     allp = np.vstack(everything)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     lo[2] = min(lo[2], 0.0)
@@ -93,6 +186,8 @@ def plot_arm_3d(
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(max(centre[2] - half, lo[2] - 0.1), max(centre[2] - half, lo[2] - 0.1) + 2 * half)
+    span = np.array([[centre[0] - half, centre[1] - half], [centre[0] + half, centre[1] + half]])
+    handles += _draw_cell(ax, obstacles, keep_out, floor_z, span)
     ax.set_box_aspect((1, 1, 1))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

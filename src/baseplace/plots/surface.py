@@ -24,6 +24,7 @@ def plot_cost_map(
     markers: Sequence[tuple[str, ArrayLike]] = (),
     title: str = "",
     surface: bool = True,
+    in_the_cell: ArrayLike | None = None,
 ) -> Figure:
     """Draw a cost map as a 3-D surface (left) and a filled contour (right).
 
@@ -44,10 +45,15 @@ def plot_cost_map(
     title : str
     surface : bool
         Draw the 3-D surface panel.
+    in_the_cell : array-like of bool, shape (nx, ny), optional
+        Infeasible bases that fail because of the cell (footprint or collision), cross-hatched
+        apart from those out of reach or over a limit.
     """
     xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     c = np.asarray(cost, dtype=float)
     bad = ~np.isfinite(c)
+    by_cell = bad & (np.zeros(c.shape, bool) if in_the_cell is None else np.asarray(in_the_cell, bool))
+    by_arm = bad & ~by_cell
     values = np.where(bad, np.nan, c)
     figure = new_figure(12.0 if surface else 7.5, 5.6)
     if title:
@@ -96,9 +102,10 @@ def plot_cost_map(
         X, Y, clipped, levels=levels, cmap="viridis", extend="max" if np.nanmax(values) > hi else "neither"
     )
     ax.contour(X, Y, clipped, levels=levels[::4], colors="k", linewidths=0.4, alpha=0.5)
-    if bad.any():
-        ax.contourf(X, Y, bad.astype(float), levels=[0.5, 1.5], colors=["0.85"])
-        ax.contourf(X, Y, bad.astype(float), levels=[0.5, 1.5], colors="none", hatches=["///"])
+    for mask, shade, hatch in ((by_arm, "0.85", "///"), (by_cell, "#f2c6b6", "xx")):
+        if mask.any():
+            ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors=[shade])
+            ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none", hatches=[hatch])
     bar = figure.colorbar(filled, ax=ax, shrink=0.9)
     bar.set_label(cost_label)
     handles: list[Artist] = []
@@ -122,12 +129,12 @@ def plot_cost_map(
             zorder=6 if ring else 5,
         )
         handles.append(h)
-    if bad.any():
-        handles.append(
-            Patch(
-                facecolor="0.85", hatch="///", edgecolor="0.4", label="infeasible: the arm cannot do the task"
-            )
-        )
+    if by_arm.any():
+        label = "infeasible: out of reach or over a limit"
+        handles.append(Patch(facecolor="0.85", hatch="///", edgecolor="0.4", label=label))
+    if by_cell.any():
+        label = "infeasible: collides with the cell (or the pedestal stands in it)"
+        handles.append(Patch(facecolor="#f2c6b6", hatch="xx", edgecolor="0.4", label=label))
     ax.set_xlabel(axis_names[0])
     ax.set_ylabel(axis_names[1])
     ax.set_aspect("equal")

@@ -6,6 +6,7 @@ import time
 
 import numpy as np
 
+from ..evaluation import Evaluation
 from ..kernels.reasons import Reason
 from ..model.task import Criterion
 from ..search import SearchSpace
@@ -36,22 +37,40 @@ def check_reachable(problem: PlacementProblem, criterion: Criterion | None = Non
         what = f"{len(bases)} bases spread over the search space ({space.size:,} in all)"
     near_human = space.bases(space.nearest_indices(problem.human_base()))
     bases = np.vstack([near_human[None], bases])  # the grid point nearest the human base first
-    reasons = []
+    reasons: list[str] = []
     step = REACH_STEP
-    for start in range(0, len(bases), step):
+    start = 0
+    while start < len(bases):
         ev = problem.evaluate(bases[start : start + step], criterion)
         if ev.feasible.any():
             return
-        reasons.append(ev.reason)
+        reasons += [_cause(ev, i) for i in range(len(ev))]
+        start += step
         step *= 2  # few tries where most bases work, few calls where none does
-    codes, counts = np.unique(np.concatenate(reasons), return_counts=True)
-    common = Reason(int(codes[np.argmax(counts)])).text
+    texts, counts = np.unique(reasons, return_counts=True)
+    common = str(texts[np.argmax(counts)])
+    in_the_cell = common.startswith(("the pedestal", "a link hits")) or " hits " in common
     raise InputError(
         problem.source,
-        "search",
+        "cell" if in_the_cell else "search",
         f"no base can do this task: none of {what} is feasible (most often: {common}); "
-        "move the search space or the task points",
+        + (
+            "move or shrink what it names, or the search space"
+            if in_the_cell
+            else "move the search space or the task points"
+        ),
     )
+
+
+def _cause(ev: Evaluation, i: int) -> str:
+    """Why base ``i`` fails, in words that many bases share: the reason's own text, but for the
+    cell, what the pedestal stands in or what a link hits."""
+    reason = Reason(int(ev.reason[i]))
+    if reason == Reason.FOOTPRINT:
+        return ev.reason_text(i)
+    if reason == Reason.COLLISION and ev.contact_with[i] >= 0:
+        return f"a link hits {ev.geometry_names[ev.contact_with[i]]}"
+    return reason.text
 
 
 def sample_bases(space: SearchSpace, n: int) -> FloatArray:

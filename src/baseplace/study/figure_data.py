@@ -7,8 +7,10 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..evaluation import Evaluation
+from ..kernels.reasons import Reason
 from ..kernels.trajectories import sample_trajectory
 from ..model.robot import RobotModel
 from ..model.task import Criterion, Move, Task
@@ -67,12 +69,15 @@ class ArmPoses:
         Base origin and every body frame's origin, at each move's start and at the last goal.
     tool_path : ndarray, shape (m, 3)
         Tool point along the whole cycle.
+    links_xyz : ndarray, shape (P, C, 2, 3)
+        Both ends of every collision capsule's segment at the same poses.
     """
 
     label: str
     base: FloatArray
     joints_xyz: FloatArray
     tool_path: FloatArray
+    links_xyz: FloatArray
 
 
 def arm_poses(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples: int = 60) -> ArmPoses:
@@ -86,15 +91,22 @@ def arm_poses(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples
         return np.asarray(points @ rot.T + base[:3], dtype=np.float64)
 
     q_keys = [ev.q_start[0, m] for m in range(len(task.moves))] + [ev.q_goal[0, -1]]
-    poses = []
+    poses, links = [], []
+    caps = robot.collision
     for q in q_keys:
         kin = robot.forward_kinematics(q)
         points = np.vstack([np.zeros(3), kin.frames[:, :3, 3], kin.tool_point[None]])
         poses.append(world(points))
+        frames = np.concatenate([np.eye(4)[None], kin.frames])  # body 0 is the base
+        r, t = frames[caps.body, :3, :3], frames[caps.body, :3, 3]
+        ends = np.stack(
+            [np.einsum("cij,cj->ci", r, caps.a) + t, np.einsum("cij,cj->ci", r, caps.b) + t], axis=1
+        )
+        links.append(world(ends))
     path = [
         world(robot.forward_kinematics(q).tool_point) for _, _, (q, _, _) in _along_moves(task, ev, samples)
     ]
-    return ArmPoses(label, base, np.array(poses), np.concatenate(path))
+    return ArmPoses(label, base, np.array(poses), np.concatenate(path), np.array(links))
 
 
 def _along_moves(
@@ -150,6 +162,9 @@ class SurfaceSlice:
         The drawn coordinates' values [m].
     cost : ndarray, shape (na, nb)
         Cost on the slice; ``inf`` where infeasible.
+    in_the_cell : ndarray of bool, shape (na, nb)
+        Infeasible because of the cell (the pedestal's footprint or a collision) rather than
+        reach or a limit.
     held : dict of int to float
         The other coordinates shown in a title (the position ones, and a yaw with several
         values), each at its held value; on the optimum's when the coordinate has several values.
@@ -163,6 +178,7 @@ class SurfaceSlice:
     values_a: FloatArray
     values_b: FloatArray
     cost: FloatArray
+    in_the_cell: NDArray[np.bool_]
     held: dict[int, float]
     at_optimum: tuple[int, ...]
     markers: list[Marker]
@@ -194,8 +210,10 @@ def surface_slice(
     fixed = list(np.unravel_index(flat, cost.shape)) if np.isfinite(cost.flat[flat]) else [0] * cost.ndim
     index = tuple(slice(None) if i in axes else int(fixed[i]) for i in range(cost.ndim))
     plane = cost[index]
+    reason = maps.any_reason().reshape(cost.shape)[index]
+    in_the_cell = (reason == Reason.FOOTPRINT) | (reason == Reason.COLLISION)
     if a > b:
-        plane = plane.T
+        plane, in_the_cell = plane.T, in_the_cell.T
     others = [i for i in range(cost.ndim) if i not in axes and (i < 3 or space.shape[i] > 1)]
     held = {i: float(space.values[i][fixed[i]]) for i in others}
     shown = []
@@ -209,6 +227,7 @@ def surface_slice(
         values_a=space.values[a],
         values_b=space.values[b],
         cost=plane,
+        in_the_cell=np.asarray(in_the_cell, dtype=np.bool_),
         held=held,
         at_optimum=tuple(i for i in others if space.shape[i] > 1),
         markers=shown,

@@ -55,6 +55,15 @@ def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int, cont
     parts += [(m.start, m.goal, m.duration_s, m.payload_kg) for m in task.moves]
     parts += [task.profile, task.payload_kg, task.configuration, space.names, *space.values]
     parts += [criterion.energy, criterion.energy_joints, criterion.critic_joint, step, __version__, content]
+    collision = robot.collision
+    parts += [collision.body, collision.a, collision.b, collision.radius, collision.body_names]
+    cell = task.cell
+    if cell is not None:
+        parts += [cell.floor_z, cell.clearance_m, cell.footprint_radius_m, cell.self_collision]
+        parts += [cell.self_collision_ignore, cell.self_collision_check]
+        for solid in (*cell.obstacles, *cell.keep_out):
+            parts += [(solid.name, solid.kind, solid.size, solid.rotation, solid.position)]
+        parts += [len(cell.obstacles)]
     for part in parts:
         for value in part if isinstance(part, tuple) else (part,):
             add(value)

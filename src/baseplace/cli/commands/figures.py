@@ -7,12 +7,14 @@ returns the files it wrote.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ... import reports, study
 from ...evaluation import Evaluation
 from ...io.taskfile import TaskFile
+from ...model.cell import Cell
 from ...model.task import Criterion
 from ...search import SearchResult
 
@@ -132,11 +134,16 @@ def _arm_figure(tf: TaskFile, placements: list[tuple[str, Evaluation]], out: Pat
 
     poses = [study.arm_poses(tf.robot, tf.task, ev, label) for label, ev in placements]
     figure = plots.plot_arm_3d(
-        [(p.label, p.base, p.joints_xyz, p.tool_path) for p in poses],
+        [(p.label, p.base, p.joints_xyz, p.tool_path, p.links_xyz) for p in poses],
         study.task_points(tf.task),
         title=f"{tf.name}: the arm at the start and goal of each move (Fig. 12)",
+        **({} if tf.task.cell is None else _cell_solids(tf.task.cell)),
     )
     return plots.save(figure, out, "arm3d")
+
+
+def _cell_solids(cell: Cell) -> dict[str, Any]:
+    return {"obstacles": cell.obstacles, "keep_out": cell.keep_out, "floor_z": cell.floor_z}
 
 
 def surface_figure(
@@ -175,6 +182,7 @@ def surface_figure(
             cost_label=what,
             markers=[(marker_label(m), m.xy) for m in cut.markers],
             title=title,
+            in_the_cell=cut.in_the_cell,
         ),
         out,
         stem,

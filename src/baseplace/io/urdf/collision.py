@@ -120,24 +120,27 @@ def _element(node: Any, floats: Any, where: str) -> CollisionElement:
 
 
 def link_capsules(
-    elements: list[CollisionElement], link: str, frame: FloatArray, urdf_folder: Path | None, warn: Any
+    elements: list[CollisionElement],
+    link: str,
+    frame: FloatArray,
+    urdf_folder: Path | None,
+    missing: list[str],
 ) -> list[Capsule]:
-    """Capsules of a link's collision elements, in the frame the link sits in at ``frame`` (4, 4)."""
+    """Capsules of a link's collision elements, in the frame the link sits in at ``frame`` (4, 4).
+    A mesh that cannot be found or read is left out and described in ``missing``."""
     out: list[Capsule] = []
     for element in elements:
         try:
             if element.kind == "mesh":
                 path = resolve_mesh(element.filename, urdf_folder)
                 if path is None:
-                    warn(f"link {link!r}: collision mesh {element.filename!r} not found; left out")
+                    missing.append(f"{link} ({element.filename}: not found)")
                     continue
                 a, b, r = bounding_capsule(mesh_vertices(path, element.values))
             else:
                 a, b, r = primitive_capsule(element.kind, element.values)
         except Exception as exc:  # whatever the mesh library raises for a file it cannot read
-            warn(
-                f"link {link!r}: collision mesh {element.filename!r} unreadable ({type(exc).__name__}: {exc})"
-            )
+            missing.append(f"{link} ({element.filename}: {type(exc).__name__}: {exc})")
             continue
         placed = frame @ element.origin
         out.append((placed[:3, :3] @ a + placed[:3, 3], placed[:3, :3] @ b + placed[:3, 3], r))

@@ -6,7 +6,7 @@ How links, fixed joints and joint axes become the chain is described in :mod:`ba
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -27,17 +27,20 @@ if TYPE_CHECKING:
 def axis_to_z(axis: FloatArray) -> FloatArray:
     """A rotation ``R`` with ``R e_z = axis`` (unit axis), shape (3, 3).
 
-    The identity for ``+z``, a half turn about x for ``-z``, otherwise the shortest rotation.
+    The identity for ``+z``, a half turn about x for ``-z``, otherwise the shortest rotation,
+    orthonormal to rounding however close the axis is to ``-z``.
     """
     z = np.array([0.0, 0.0, 1.0])
     cos = float(axis @ z)
-    if cos > 1.0 - 1e-15:
-        return np.eye(3)
-    if cos < -1.0 + 1e-15:
-        return rot_x(np.pi)
+    sin2 = float(axis[0] ** 2 + axis[1] ** 2)
+    if sin2 == 0.0:
+        return np.eye(3) if cos > 0 else rot_x(np.pi)
     v = np.cross(z, axis)
     skew = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-    return np.asarray(np.eye(3) + skew + skew @ skew / (1.0 + cos), dtype=np.float64)
+    # Rodrigues' (1 - cos) / sin^2 = 1 / (1 + cos): the first form near -z, where 1 + cos is the
+    # rounding of the axis's z and would lose every digit, the second near +z, for the same reason
+    factor = 1.0 / (1.0 + cos) if cos > 0 else (1.0 - cos) / sin2
+    return np.asarray(np.eye(3) + skew + skew @ skew * factor, dtype=np.float64)
 
 
 def parse_urdf(
@@ -124,6 +127,7 @@ class _Tree:
     children: dict[str, list[Joint]]
     reader: ElementReader
     folder: Path | None
+    missing: list[str] = field(default_factory=list)  # collision meshes not found or unreadable
 
     def _rigid_links(
         self, link: str, frame: FloatArray, path_joint: Joint | None
@@ -146,7 +150,7 @@ class _Tree:
         out: list[Capsule] = []
         for name, at in self._rigid_links(link, frame, path_joint):
             elements = self.reader.collisions.get(name, [])
-            out += link_capsules(elements, name, at, self.folder, self.reader.warn)
+            out += link_capsules(elements, name, at, self.folder, self.missing)
         return out
 
     def rigid(self, link: str, frame: FloatArray, path_joint: Joint | None) -> Inertial:
@@ -230,7 +234,7 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree, root: str) -> Ro
         torque_limits=np.array(effort, dtype=float),
         critic_joint=1 if len(names) > 1 else 0,
         source=f"URDF {reader.source}",
-        collision=_capsules(chain, shapes, tuple(body_links), reader),
+        collision=_capsules(chain, shapes, tuple(body_links), tree),
     )
 
 
@@ -239,10 +243,13 @@ def _turned(capsules: list[Capsule], turn: FloatArray) -> list[Capsule]:
     return [(turn.T @ a, turn.T @ b, r) for a, b, r in capsules]
 
 
-def _capsules(
-    chain: Chain, shapes: list[list[Capsule]], names: tuple[str, ...], reader: ElementReader
-) -> Capsules:
-    """The chain's collision capsules: each body's own, or its skeleton where it has none."""
+def _capsules(chain: Chain, shapes: list[list[Capsule]], names: tuple[str, ...], tree: _Tree) -> Capsules:
+    """The chain's collision capsules: each body's own, or its skeleton where it has none; one
+    warning for the meshes left out, one for the bodies left bare."""
+    reader = tree.reader
+    if tree.missing:
+        more = f" and {len(tree.missing) - 3} more" if len(tree.missing) > 3 else ""
+        reader.warn(f"collision meshes left out: {'; '.join(tree.missing[:3])}{more}")
     default = skeleton(chain, DEFAULT_LINK_RADIUS_M, names, "")
     body, a, b, radius = [], [], [], []
     bare = []
