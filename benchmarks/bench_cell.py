@@ -1,7 +1,8 @@
 """What a cell costs the exhaustive search: every base of Example 3 and of the UR5e palletizing
 example evaluated without a cell, with the example's own cell, and with a cell of ten primitives
 (boxes, cylinders, spheres) plus the floor and self-collision, side by side in one run (the order
-rotates each repeat, so that a noisy machine slows all alike). Prints figures; asserts nothing.
+rotates each repeat, so that a noisy machine slows all alike), and with two meshes of 10,000
+triangles added. Prints figures; asserts nothing.
 
     .venv/bin/python benchmarks/bench_cell.py [--repeats 3]
 """
@@ -40,6 +41,22 @@ def ten_primitives(centre: np.ndarray, reach_m: float) -> Cell:
     return Cell(obstacles=tuple(solids), floor_z=-0.05, clearance_m=0.01)
 
 
+def two_meshes(centre: np.ndarray, reach_m: float) -> Cell:
+    """The ten primitives' cell with two tori of 10,000 triangles each, between them at the
+    arm's reach."""
+    import trimesh
+
+    cell = ten_primitives(centre, reach_m)
+    tori = []
+    for i, angle in enumerate((0.25 * np.pi, 1.25 * np.pi)):
+        torus = trimesh.creation.torus(
+            major_radius=0.3, minor_radius=0.08, major_sections=100, minor_sections=50
+        )
+        at = centre + np.array([reach_m * np.cos(angle), reach_m * np.sin(angle), 0.3])
+        tori.append(Solid.mesh(f"torus{i}", torus.vertices, torus.faces, at))
+    return dataclasses.replace(cell, obstacles=(*cell.obstacles, *tori))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -58,6 +75,7 @@ def main() -> None:
             "no cell": dataclasses.replace(tf.task, cell=None),
             "the example's cell": cell_tf.task,
             "10 primitives + floor + self": dataclasses.replace(tf.task, cell=ten_primitives(centre, reach)),
+            "... + two 10k-triangle meshes": dataclasses.replace(tf.task, cell=two_meshes(centre, reach)),
         }
         for task in variants.values():  # compile and warm up
             evaluate(tf.robot, task, bases[:64], tf.criterion)

@@ -335,3 +335,70 @@ def test_evaluate_prints_the_smallest_clearance_and_where(tmp_path, capsys):
         document["feasible"] is False and document["reason"] == "column hits fixture in move 1 at t = 0.00 s"
     )
     assert document["clearance_m"] < 0.01
+
+
+def _mesh_task(tmp_path: Path, mesh_line: str) -> Path:
+    path = tmp_path / "meshcell.yaml"
+    text = CELL_TASK.replace(
+        "- {name: fixture, sphere: 0.15, position: [0.6, -0.4, 0.9]}", f"- {mesh_line}"
+    ).replace("position: [0.9, 0, 0.375]", "position: [0.9, 3.0, 0.375]")
+    path.write_text(text)
+    return path
+
+
+def test_a_mesh_obstacle_is_read_relative_to_the_task_file_and_acts_as_its_solid(tmp_path):
+    import trimesh
+
+    (tmp_path / "parts").mkdir()
+    trimesh.creation.box(extents=[300.0, 300.0, 300.0]).export(tmp_path / "parts" / "block.stl")  # mm
+    path = _mesh_task(
+        tmp_path, "{name: block, mesh: parts/block.stl, scale: 0.001, position: [0.6, -0.4, 0.9]}"
+    )
+    loaded = load_task_file(path)
+    (block,) = loaded.task.cell.meshes
+    assert block.kind == "mesh" and len(block.triangles) == 12
+    np.testing.assert_allclose(block.size, [0.15, 0.15, 0.15])
+    np.testing.assert_allclose(block.position, [0.6, -0.4, 0.9])
+    # the same block as a primitive gives the same verdicts and clearances
+    boxed = dataclasses.replace(
+        loaded.task.cell,
+        obstacles=tuple(
+            Solid.box("block", [0.3] * 3, [0.6, -0.4, 0.9]) if s.kind == "mesh" else s
+            for s in loaded.task.cell.obstacles
+        ),
+    )
+    bases = np.array([(x, y, 0.0) for x in (-0.4, 0.0, 0.4) for y in (-0.4, 0.0, 0.4)])
+    as_mesh = evaluate(loaded.robot, loaded.task, bases)
+    as_box = evaluate(loaded.robot, dataclasses.replace(loaded.task, cell=boxed), bases)
+    np.testing.assert_array_equal(as_mesh.reason, as_box.reason)
+    assert (as_mesh.reason == Reason.COLLISION).any() and as_mesh.feasible.any()
+    # outside, within the exact band, the same distances; beyond it the mesh's is a lower bound
+    clear = as_box.clearance_m >= 0  # depths inside are measured apart
+    exact = clear & ~as_mesh.clearance_at_least & ~as_box.clearance_at_least
+    assert exact.sum() >= 2
+    np.testing.assert_allclose(as_mesh.clearance_m[exact], as_box.clearance_m[exact], atol=1e-6)
+    bound = clear & as_mesh.clearance_at_least
+    assert np.all(as_mesh.clearance_m[bound] <= as_box.clearance_m[bound] + 1e-9)
+
+
+@pytest.mark.parametrize(
+    ("setup", "words"),
+    [
+        ("missing", "mesh part.stl: no such file"),
+        ("garbage", "part.stl: no triangles"),
+        ("open", "not a closed surface"),
+    ],
+)
+def test_a_bad_mesh_is_refused_naming_the_field(tmp_path, capsys, setup, words):
+    import trimesh
+
+    stl = tmp_path / "part.stl"
+    if setup == "garbage":
+        stl.write_bytes(b"solid nonsense\n this is not an stl\n")
+    elif setup == "open":
+        box = trimesh.creation.box(extents=[0.3, 0.3, 0.3])
+        trimesh.Trimesh(box.vertices, box.faces[:-2]).export(stl)  # a face missing
+    path = _mesh_task(tmp_path, "{name: part, mesh: part.stl, position: [0.6, -0.4, 0.9]}")
+    assert main(["evaluate", str(path), "--base", "0", "0", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "meshcell.yaml: cell.obstacles[2]: mesh" in err and words in err, err

@@ -220,16 +220,18 @@ def kernel_distances(arm: Arm, ends: np.ndarray, cell: tuple) -> tuple[np.ndarra
     distance = np.full(len(caps) + len(cell[6]), np.nan)
     nearest = np.full(len(caps), 12345, dtype=np.int64)
     exact = np.full(len(caps), np.inf)  # no bound stands in for a distance
-    feature_distances(ends, radius, on_floor, cell, distance, nearest, exact)
+    margin, loose = np.zeros(len(distance)), np.zeros(len(caps), dtype=bool)
+    feature_distances(ends, radius, on_floor, cell, distance, nearest, exact, False, margin, loose)
+    assert not loose.any()
     return distance, nearest
 
 
 def one_active(cell: tuple, o: int, pairs: np.ndarray) -> tuple:
     """The kernel's cell with only obstacle ``o`` active, no floor, and the given self pairs."""
-    kind, size, rotation, position, active, _, _ = cell
+    kind, size, rotation, position, active, _, _, *meshes = cell
     only = np.zeros_like(active)
     only[o] = True
-    return kind, size, rotation, position, only, np.nan, pairs
+    return (kind, size, rotation, position, only, np.nan, pairs, *meshes)
 
 
 # --- 1. kinematics of the collision geometry -------------------------------------------------------
@@ -372,7 +374,8 @@ def test_feature_distances_match_coal(arm: Arm) -> None:
         counts["floor_penetrating"] += int(np.sum((ref_floor < -SEPARATED_M) & (caps.body > 0)))
         # the floor alone: every capsule but the base's
         kind, size, rotation, position, active = check._kernel_cell[:5]
-        floor_only = (kind, size, rotation, position, np.zeros_like(active), floor_z, self_pairs[:0])
+        meshes = check._kernel_cell[7:]
+        floor_only = (kind, size, rotation, position, np.zeros_like(active), floor_z, self_pairs[:0], *meshes)
         distance, nearest = kernel_distances(arm, ends, floor_only)
         moving = caps.body > 0
         compare("floor", distance[moving], ref_floor[moving], f"configuration {k} floor, capsule")

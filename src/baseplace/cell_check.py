@@ -17,12 +17,14 @@ from .kernels.clearance import (
     FLOOR,
     NOTHING,
     SELF,
+    CellArrays,
     cycles_clearance,
     motion_weights,
     pedestal_contacts,
 )
+from .kernels.mesh import join_trees
 from .kernels.trajectories import normalised_path
-from .model.cell import Cell
+from .model.cell import Cell, Solid
 from .model.collision import Capsules, chain_arrays, self_collision_pairs
 from .model.robot import RobotModel
 
@@ -32,7 +34,9 @@ class Contacts:
     """What the cycle of each (base, configuration) pair comes nearest to, shape (P,) each.
 
     ``link`` and ``other`` index :attr:`CellCheck.names`; ``distance_m`` is the smallest distance
-    sampled (the contact's, for a hit); +inf and -1 when nothing is within reach.
+    sampled (the contact's, for a hit); +inf and -1 when nothing is within reach; ``at_least``
+    where it is a lower bound (further than :data:`~baseplace.kernels.clearance.EXACT_BAND_M`
+    beyond the clearance).
     """
 
     hit: NDArray[np.bool_]
@@ -41,6 +45,7 @@ class Contacts:
     other: NDArray[np.int64]
     move: NDArray[np.int64]
     time_s: FloatArray
+    at_least: NDArray[np.bool_]
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,10 +81,40 @@ class CellCheck:
         )
 
     @cached_property
-    def _kernel_cell(self) -> tuple[Any, ...]:
-        kind, size, rotation, position = self.cell.arrays(self.cell.obstacles)
+    def _meshes(self) -> tuple[Any, ...]:
+        """Every mesh obstacle's tree, joined: its root node (-1 for the primitives), vertices,
+        triangles, tree (:func:`~baseplace.kernels.mesh.join_trees`)."""
+        solids = (*self.cell.obstacles, *self.cell.keep_out)
+        roots, vertices, triangles, tree = join_trees(
+            [(s.vertices, s.triangles) for s in solids if s.kind == "mesh"]
+        )
+        root = np.full(len(solids), -1, dtype=np.int64)
+        root[[i for i, s in enumerate(solids) if s.kind == "mesh"]] = roots
+        return root, vertices, triangles, tree
+
+    def _arrays(self, solids: tuple[Solid, ...]) -> CellArrays:
+        """The kernels' cell of ``solids`` (the obstacles, or the obstacles and keep-out zones)."""
+        kind, size, rotation, position = self.cell.arrays(solids)
         floor = np.nan if self.cell.floor_z is None else float(self.cell.floor_z)
-        return kind, size, rotation, position, np.ones(len(kind), dtype=np.bool_), floor, self.self_pairs
+        root, vertices, triangles, tree = self._meshes
+        active = np.ones(len(kind), dtype=np.bool_)
+        return (
+            kind,
+            size,
+            rotation,
+            position,
+            active,
+            floor,
+            self.self_pairs,
+            root[: len(solids)],
+            vertices,
+            triangles,
+            tree,
+        )
+
+    @cached_property
+    def _kernel_cell(self) -> CellArrays:
+        return self._arrays(self.cell.obstacles)
 
     @cached_property
     def _reach(self) -> tuple[FloatArray, float]:
@@ -122,12 +157,9 @@ class CellCheck:
         solids = (*cell.obstacles, *cell.keep_out)
         if not solids:
             return np.full(len(bases), -1, dtype=np.int64)
-        kind, size, rotation, position = cell.arrays(solids)
         margin = np.array([cell.clearance_m] * len(cell.obstacles) + [0.0] * len(cell.keep_out))
-        floor = np.nan if cell.floor_z is None else float(cell.floor_z)
-        radius = cell.footprint_radius_m
         hit = pedestal_contacts(
-            np.ascontiguousarray(bases, dtype=float), floor, radius, kind, size, rotation, position, margin
+            np.ascontiguousarray(bases, dtype=float), cell.footprint_radius_m, self._arrays(solids), margin
         )
         return np.where(hit >= 0, hit + len(self.capsules.body_names), -1)
 
@@ -136,7 +168,7 @@ class CellCheck:
         travels of every move (P, M, n)."""
         reach, reach_m = self._reach
         chain, caps = chain_arrays(self.robot.chain), self.capsules.arrays()
-        hit, distance, capsule, code, move, u = cycles_clearance(
+        hit, distance, capsule, code, move, u, bound = cycles_clearance(
             np.ascontiguousarray(bases, dtype=float),
             np.ascontiguousarray(q_start, dtype=float),
             np.ascontiguousarray(delta, dtype=float),
@@ -159,4 +191,5 @@ class CellCheck:
         )
         time_s = np.where(near, u * self.durations_s[np.maximum(move, 0)], np.nan)
         move = np.where(near, move, -1)
-        return Contacts(hit, distance, link.astype(np.int64), other.astype(np.int64), move, time_s)
+        link, other = link.astype(np.int64), other.astype(np.int64)
+        return Contacts(hit, distance, link, other, move, time_s, bound)

@@ -314,6 +314,7 @@ class _Setup:
             "contact_with": np.full((n_bases, k), -1, dtype=np.int64),
             "contact_move": np.full((n_bases, k), -1, dtype=np.int64),
             "contact_time_s": np.full((n_bases, k), np.nan),
+            "clearance_at_least": np.zeros((n_bases, k), dtype=np.bool_),
         }
         check = self.cell_check
         if check is None or not check.checks_cycle:
@@ -328,7 +329,9 @@ class _Setup:
             c = config[todo]
             found = check.cycles(bases[todo], q_start[todo, :, c], delta[todo, :, c])
             for name, values in zip(
-                out, (found.distance_m, found.link, found.other, found.move, found.time_s), strict=True
+                out,
+                (found.distance_m, found.link, found.other, found.move, found.time_s, found.at_least),
+                strict=True,
             ):
                 out[name][todo, c] = values
             reason[todo[found.hit], c[found.hit]] = _COLLISION

@@ -68,6 +68,9 @@ class Evaluation:
         Smallest distance sampled along the cycle between a link and an obstacle, the floor or
         another link [m] (the contact's, for a base in collision); +inf with nothing within
         reach, NaN where the cycle was not checked (no cell, or infeasible before it).
+    clearance_at_least : ndarray of bool, shape (N,)
+        Where ``clearance_m`` is only a lower bound: it is exact within 5 cm of the cell's
+        clearance (and always between links), a bound beyond.
     contact_link, contact_with : ndarray of int, shape (N,)
         What that distance is between, as indices into ``geometry_names`` (-1: none; for the
         footprint reason ``contact_link`` is -1, the pedestal).
@@ -102,6 +105,7 @@ class Evaluation:
     energy_joints: tuple[int, ...]
     critic_joint: int
     clearance_m: FloatArray
+    clearance_at_least: NDArray[np.bool_]
     contact_link: NDArray[np.int64]
     contact_with: NDArray[np.int64]
     contact_move: NDArray[np.int64]

@@ -76,12 +76,21 @@ def evaluation_record(ev: Evaluation, i: int, robot: RobotModel) -> dict[str, An
     joint_energy_j (per joint energy entering E_t [J]), move_work_j (per move, per joint [J]),
     peak_torque_nm (per joint), peak_rate_deg_s (per joint), critic_joint (1-based),
     critic_torque_nm, pacs_t, energy_joints (1-based), joint_names; with a cell, clearance_m (the
-    smallest distance between a link and anything along the cycle) and nearest (where).
+    smallest distance between a link and anything along the cycle), clearance_at_least (it is
+    a lower bound) and nearest (where).
     """
     feasible = bool(ev.feasible[i])
     conf = int(ev.configuration[i])
     clearance = float(ev.clearance_m[i]) if ev.geometry_names else math.nan
-    checked = {} if math.isnan(clearance) else {"clearance_m": clearance, "nearest": ev.contact_text(i, "to")}
+    checked = (
+        {}
+        if math.isnan(clearance)
+        else {
+            "clearance_m": clearance,
+            "clearance_at_least": bool(ev.clearance_at_least[i]),
+            "nearest": ev.contact_text(i, "to"),
+        }
+    )
     return {
         **checked,
         **base_record(ev.bases[i]),
@@ -171,7 +180,8 @@ def format_evaluations(records: Sequence[Mapping[str, Any]], titles: Sequence[st
             lines.append(f"{t}: infeasible, {r['reason']}")
         elif "clearance_m" in r:
             where = f": {r['nearest']}" if r["nearest"] else ""
-            lines.append(f"{t}: smallest clearance {r['clearance_m']:.3f} m{where}")
+            bound = "at least " if r["clearance_at_least"] else ""
+            lines.append(f"{t}: smallest clearance {bound}{r['clearance_m']:.3f} m{where}")
     return "\n".join(lines)
 
 

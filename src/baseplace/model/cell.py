@@ -17,8 +17,11 @@ from numpy.typing import ArrayLike, NDArray
 from ..kernels import bounds
 from ..kernels.distance import BOX, CYLINDER, SPHERE
 
-#: Shape names, as the task file writes them, and their kernel codes.
-SHAPE_CODES = {"box": BOX, "sphere": SPHERE, "cylinder": CYLINDER}
+#: Shape names, as the task file writes them, and their kernel codes (a mesh is a box to every
+#: kernel that only needs a bound: its bounding box, which holds it).
+SHAPE_CODES = {"box": BOX, "sphere": SPHERE, "cylinder": CYLINDER, "mesh": BOX}
+#: The most triangles a mesh obstacle may have.
+MAX_MESH_TRIANGLES = 2_000_000
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -28,13 +31,18 @@ class Solid:
     Attributes
     ----------
     name : str
-    kind : {"box", "sphere", "cylinder"}
+    kind : {"box", "sphere", "cylinder", "mesh"}
     size : ndarray, shape (3,)
-        Box: half extents [m]; sphere: ``(radius, 0, 0)``; cylinder: ``(radius, half_length, 0)``.
+        Box: half extents [m]; sphere: ``(radius, 0, 0)``; cylinder: ``(radius, half_length, 0)``;
+        mesh: half extents of its bounding box.
     rotation : ndarray, shape (3, 3)
         Orientation of the shape's frame in the world.
     position : ndarray, shape (3,)
-        Centre [m].
+        Centre [m] (a mesh's: its bounding box's).
+    vertices : ndarray, shape (V, 3)
+        A mesh's vertices in the shape's frame [m] (empty for the other kinds).
+    triangles : ndarray of int, shape (T, 3)
+        A mesh's triangles, indices into ``vertices``, wound consistently (a closed surface).
     """
 
     name: str
@@ -42,16 +50,25 @@ class Solid:
     size: NDArray[np.float64]
     rotation: NDArray[np.float64]
     position: NDArray[np.float64]
+    vertices: NDArray[np.float64]
+    triangles: NDArray[np.int64]
 
     def __init__(
-        self, name: str, kind: str, size: ArrayLike, position: ArrayLike, rotation: ArrayLike | None = None
+        self,
+        name: str,
+        kind: str,
+        size: ArrayLike,
+        position: ArrayLike,
+        rotation: ArrayLike | None = None,
+        vertices: ArrayLike | None = None,
+        triangles: ArrayLike | None = None,
     ) -> None:
         if kind not in SHAPE_CODES:
             raise ValueError(f"{name}: unknown shape {kind!r}; choose from {', '.join(SHAPE_CODES)}")
         size_arr = np.zeros(3)
         given = np.atleast_1d(np.asarray(size, dtype=float))
         size_arr[: given.size] = given[:3]
-        used = {"box": 3, "sphere": 1, "cylinder": 2}[kind]
+        used = {"box": 3, "sphere": 1, "cylinder": 2, "mesh": 3}[kind]
         if given.size != used:
             raise ValueError(f"{name}: a {kind} takes {used} size value(s), got {given.size}")
         for value in size_arr[:used]:
@@ -62,13 +79,51 @@ class Solid:
         rotation_arr = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float).reshape(3, 3)
         if not np.allclose(rotation_arr @ rotation_arr.T, np.eye(3), atol=1e-9):
             raise ValueError(f"{name}: rotation must be orthonormal")
-        for arr in (size_arr, position_arr, rotation_arr):
+        vertices_arr = (
+            np.zeros((0, 3)) if vertices is None else np.array(vertices, dtype=float).reshape(-1, 3)
+        )
+        triangles_arr = (
+            np.zeros((0, 3), dtype=np.int64)
+            if triangles is None
+            else np.array(triangles, dtype=np.int64).reshape(-1, 3)
+        )
+        if kind == "mesh":
+            if not len(triangles_arr) or len(triangles_arr) > MAX_MESH_TRIANGLES:
+                raise ValueError(
+                    f"{name}: a mesh needs 1 to {MAX_MESH_TRIANGLES:,} triangles, got {len(triangles_arr):,}"
+                )
+            if triangles_arr.min() < 0 or triangles_arr.max() >= len(vertices_arr):
+                raise ValueError(f"{name}: a triangle names a vertex the mesh does not have")
+            bounds.lengths_m(vertices_arr, f"{name}: vertices")
+        for arr in (size_arr, position_arr, rotation_arr, vertices_arr, triangles_arr):
             arr.setflags(write=False)
         object.__setattr__(self, "name", str(name))
         object.__setattr__(self, "kind", kind)
         object.__setattr__(self, "size", size_arr)
         object.__setattr__(self, "rotation", rotation_arr)
         object.__setattr__(self, "position", position_arr)
+        object.__setattr__(self, "vertices", vertices_arr)
+        object.__setattr__(self, "triangles", triangles_arr)
+
+    @classmethod
+    def mesh(
+        cls,
+        name: str,
+        vertices: ArrayLike,
+        triangles: ArrayLike,
+        position: ArrayLike,
+        rotation: ArrayLike | None = None,
+    ) -> Solid:
+        """A closed triangle mesh: ``vertices`` (V, 3) [m] in its own frame, placed at
+        ``position`` (where its frame's origin goes) and ``rotation``."""
+        v = np.asarray(vertices, dtype=float).reshape(-1, 3)
+        if not len(v) or not np.all(np.isfinite(v)):
+            raise ValueError(f"{name}: a mesh needs finite vertices")
+        low, high = v.min(axis=0), v.max(axis=0)
+        centre, half = 0.5 * (low + high), np.maximum(0.5 * (high - low), 1e-9)
+        turn = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
+        at = np.asarray(position, dtype=float) + turn @ centre
+        return cls(name, "mesh", half, at, turn, v - centre, triangles)
 
     @classmethod
     def box(
@@ -148,6 +203,11 @@ class Cell:
     def is_empty(self) -> bool:
         """Nothing to check but, possibly, the arm against itself."""
         return not self.obstacles and not self.keep_out and self.floor_z is None
+
+    @property
+    def meshes(self) -> tuple[Solid, ...]:
+        """The mesh obstacles, in the order of :attr:`obstacles`."""
+        return tuple(s for s in self.obstacles if s.kind == "mesh")
 
     def arrays(
         self, solids: tuple[Solid, ...]

@@ -8,6 +8,7 @@ import numpy as np
 
 from ...kernels.spatial import rpy_to_matrix
 from ...model.cell import Cell, Solid
+from ..meshes import MeshReadError, read_mesh
 from .errors import TaskFileError
 from .schema import CellSpec, SelfCollisionSpec, SolidSpec
 
@@ -62,4 +63,19 @@ def _solid(spec: SolidSpec, folder: Path, where: str) -> Solid:
         return Solid.cylinder(spec.name, spec.cylinder.radius, spec.cylinder.length, spec.position, rotation)
     if spec.sphere is not None:
         return Solid.sphere(spec.name, spec.sphere, spec.position)
-    raise ValueError("mesh obstacles are not read yet")
+    if where.startswith("cell.keep_out"):
+        raise ValueError("a keep-out zone is a box, a cylinder or a sphere, not a mesh")
+    if spec.mesh is None:  # the schema lets exactly one shape through
+        raise ValueError("no shape given")
+    path = Path(spec.mesh) if Path(spec.mesh).is_absolute() else folder / spec.mesh
+    try:
+        vertices, triangles, closed = read_mesh(path)
+    except MeshReadError as exc:
+        raise ValueError(f"mesh {spec.mesh}: {exc.reason}") from None
+    if not closed:
+        raise ValueError(
+            f"mesh {spec.mesh} is not a closed surface (watertight): baseplace needs one to tell "
+            "a link inside the solid from one outside; close it (e.g. in a mesh editor) or use boxes"
+        )
+    scale = 1.0 if spec.scale is None else spec.scale
+    return Solid.mesh(spec.name, vertices * scale, triangles, spec.position, rotation)

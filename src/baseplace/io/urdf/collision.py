@@ -19,9 +19,7 @@ import numpy as np
 from ...kernels.chain import FloatArray
 from ...kernels.spatial import homogeneous, rpy_to_matrix
 from ...model.collision import bounding_capsule, primitive_capsule
-
-#: The largest mesh file read for a link's capsule [bytes].
-MAX_MESH_FILE_BYTES = 64 * 2**20
+from ..meshes import read_mesh
 
 Capsule = tuple[FloatArray, FloatArray, float]
 
@@ -46,14 +44,7 @@ def resolve_mesh(filename: str, urdf_folder: Path | None) -> Path | None:
 
 def mesh_vertices(path: Path, scale: Any) -> FloatArray:
     """The vertices of a mesh file (V, 3) [m], scaled."""
-    import trimesh  # only where a mesh is read: it is slow to import
-
-    if path.stat().st_size > MAX_MESH_FILE_BYTES:
-        raise ValueError(f"larger than {MAX_MESH_FILE_BYTES // 2**20} MiB")
-    loaded: Any = trimesh.load(str(path), force="mesh")
-    vertices: FloatArray = np.asarray(loaded.vertices, dtype=float).reshape(-1, 3)
-    if not len(vertices) or not np.all(np.isfinite(vertices)):
-        raise ValueError("no finite vertices")
+    vertices, _, _ = read_mesh(path)
     factor = np.ones(3) if scale is None else np.broadcast_to(np.asarray(scale, dtype=float), (3,))
     return np.asarray(vertices * factor, dtype=np.float64)
 
