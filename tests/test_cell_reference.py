@@ -32,7 +32,7 @@ from scipy.optimize import linear_sum_assignment
 from baseplace.cell_check import CellCheck
 from baseplace.io.urdf.collision import resolve_mesh
 from baseplace.io.urdf.read import load_urdf
-from baseplace.kernels.clearance import FLOOR, NOTHING, body_poses, feature_distances
+from baseplace.kernels.contact import FLOOR, NOTHING, body_poses, feature_distances
 from baseplace.model.cell import Cell, Solid
 from baseplace.model.collision import chain_arrays
 from baseplace.model.robot import RobotModel
@@ -219,10 +219,7 @@ def kernel_distances(arm: Arm, ends: np.ndarray, cell: tuple) -> tuple[np.ndarra
     on_floor = np.array(caps.arrays()[4])
     distance = np.full(len(caps) + len(cell[6]), np.nan)
     nearest = np.full(len(caps), 12345, dtype=np.int64)
-    exact = np.full(len(caps), np.inf)  # no bound stands in for a distance
-    margin, loose = np.zeros(len(distance)), np.zeros(len(caps), dtype=bool)
-    feature_distances(ends, radius, on_floor, cell, distance, nearest, exact, False, margin, loose)
-    assert not loose.any()
+    feature_distances(ends, radius, on_floor, cell, distance, nearest)
     return distance, nearest
 
 

@@ -708,17 +708,21 @@ def test_a_mesh_box_and_the_primitive_box_give_the_same_verdicts_on_a_grid(clear
         np.testing.assert_array_equal(getattr(meshed, field), getattr(primitive, field), err_msg=field)
     counts = np.bincount(primitive.reason, minlength=9)
     assert counts[Reason.FEASIBLE] >= 5 and counts[Reason.COLLISION] >= 20, counts
-    # where feasible, the clearance is a distance outside the box, exact for both
+    # where feasible and exact for both, the clearance is a distance outside the box, and names the
+    # same link at the same moment; where either is only a lower bound (further than a band above
+    # the margin), the mesh's is no more than the primitive's and no nearer than that band
     feasible = primitive.feasible
+    exact = feasible & ~primitive.clearance_at_least & ~meshed.clearance_at_least
+    assert exact.sum() >= 3 and (meshed.clearance_at_least == primitive.clearance_at_least).all()
     np.testing.assert_allclose(
-        meshed.clearance_m[feasible],
-        primitive.clearance_m[feasible],
-        rtol=0,
-        atol=SAME_M,
-        err_msg="clearance",
+        meshed.clearance_m[exact], primitive.clearance_m[exact], rtol=0, atol=SAME_M, err_msg="clearance"
     )
     for field in ("contact_link", "contact_with", "contact_move", "contact_time_s"):
-        np.testing.assert_array_equal(getattr(meshed, field), getattr(primitive, field), err_msg=field)
+        found, expected = getattr(meshed, field), getattr(primitive, field)
+        np.testing.assert_array_equal(found[exact | ~feasible], expected[exact | ~feasible], err_msg=field)
+    bound = feasible & ~exact
+    assert (meshed.clearance_m[bound] <= primitive.clearance_m[bound] + 1e-9).all()
+    assert (meshed.clearance_m[bound] >= clearance + 0.05 - 1e-9).all()
     # in collision the clearance is no longer a distance: the primitive's is minus the deepest point,
     # the mesh's minus the distance to its surface (0 for a capsule across it, less its radius)
     hit = primitive.reason == Reason.COLLISION

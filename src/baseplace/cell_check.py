@@ -12,16 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .kernels.chain import PRISMATIC, FloatArray
-from .kernels.clearance import (
-    DEPTH,
-    FLOOR,
-    NOTHING,
-    SELF,
-    CellArrays,
-    cycles_clearance,
-    motion_weights,
-    pedestal_contacts,
-)
+from .kernels.clearance import DEPTH, cycles_clearance, motion_weights
+from .kernels.contact import FLOOR, NOTHING, SELF, CellArrays, pedestal_contacts
 from .kernels.mesh import join_trees
 from .kernels.trajectories import normalised_path
 from .model.cell import Cell, Solid

@@ -28,7 +28,7 @@ SPHERE = 1
 CYLINDER = 2
 
 _GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)  # interior points sit at this fraction of the bracket
-_TOLERANCE = 1e-10  # m: the search stops once the bracket is this short along the segment
+_TOLERANCE = 1e-8  # m: the search stops once the bracket is this short along the segment
 _MAX_ITERATIONS = 80  # 0.618^80 ~ 2e-17: reached only by segments longer than ~5e6 m
 _POINT = 1e-24  # m^2: a segment shorter than 1e-12 m is a point; its direction is noise
 

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..kernels.chain import PRISMATIC, Chain, FloatArray
-from ..kernels.clearance import pair_distances
+from ..kernels.contact import pair_distances
 
 #: Radius of a skeleton's capsules when a robot states none [m].
 DEFAULT_LINK_RADIUS_M = 0.05

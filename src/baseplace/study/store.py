@@ -63,6 +63,7 @@ def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int, cont
         parts += [cell.self_collision_ignore, cell.self_collision_check]
         for solid in (*cell.obstacles, *cell.keep_out):
             parts += [(solid.name, solid.kind, solid.size, solid.rotation, solid.position)]
+            parts += [(solid.vertices, solid.triangles)]
         parts += [len(cell.obstacles)]
     for part in parts:
         for value in part if isinstance(part, tuple) else (part,):
