@@ -14,8 +14,8 @@
 #   (0.51, 0.81, 0), 21.015 J, front-up, as without the cell: its forearm passes 4.7 cm above the
 #   table. 60.8% below the human base.
 # - PACS (the paper's parameters, seed 0): (0.02, 0.46, 0), 23.03 J after 234 evaluations.
-# - Feasible: 19,026 bases (47.1%; 60.4% without the cell). Out of reach 15,983 as before; the
-#   crate and the table take the rest: the forearm hits the crate at 2,280 bases, the base stands
+# - Feasible: 19,027 bases (47.1%; 60.4% without the cell). Out of reach 15,983 as before; the
+#   crate and the table take the rest: the forearm hits the crate at 2,279 bases, the base stands
 #   in the crate at 1,302 or in the table at 612, the column touches the crate at 631 or the table
 #   at 332, the forearm hits the table at 235. `baseplace map` cross-hatches them.
 robot: paper-arm

@@ -402,3 +402,17 @@ def test_a_bad_mesh_is_refused_naming_the_field(tmp_path, capsys, setup, words):
     assert main(["evaluate", str(path), "--base", "0", "0", "0"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "meshcell.yaml: cell.obstacles[2]: mesh" in err and words in err, err
+
+
+def test_result_files_get_the_usual_permissions(tmp_path):
+    import os
+    import stat
+
+    from baseplace.study.files import atomic_write_text
+
+    mask = os.umask(0o022)
+    try:
+        path = atomic_write_text(tmp_path / "out.json", "{}")
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644  # not mkstemp's private 0600

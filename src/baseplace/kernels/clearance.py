@@ -99,6 +99,7 @@ def _measure(
     cell: CellArrays,
     margin: FloatArray,
     inside_too: bool,
+    hints: np.ndarray,
 ) -> None:
     """Fill a slot's feature distances from its capsule ends (``refine < 0``: every feature,
     lazily), or make capsule ``refine``'s exact."""
@@ -108,14 +109,14 @@ def _measure(
     if refine >= 0:
         c = refine
         distance[slot, c], nearest[slot, c], bounded[slot, c] = capsule_distance(
-            c, ends[slot], radius, on_floor, cell, np.inf, margin[c] + EXACT_BAND_M, inside_too
+            c, ends[slot], radius, on_floor, cell, np.inf, margin[c] + EXACT_BAND_M, inside_too, hints[c]
         )
         lazy[slot, c] = False
         return
     for c in range(n_capsules):
         sure = margin[c] + EXACT_BAND_M
         distance[slot, c], nearest[slot, c], bounded[slot, c] = capsule_distance(
-            c, ends[slot], radius, on_floor, cell, sure, sure, inside_too
+            c, ends[slot], radius, on_floor, cell, sure, sure, inside_too, hints[c]
         )
         lazy[slot, c] = bounded[slot, c]
     for s in range(pairs.shape[0]):
@@ -132,6 +133,7 @@ def _tightest(
     on_floor: np.ndarray,
     cell: CellArrays,
     inside_too: bool,
+    hints: np.ndarray,
 ) -> tuple[float, float, int, int, bool]:
     """The feature of a slot nearest its margin: its distance less the margin, its distance, its
     capsule, what it nears (``SELF - c`` for capsule ``c``) and whether that is a bound. A lazy
@@ -147,7 +149,7 @@ def _tightest(
         slack = distance[slot, f] - margin[f]
         if not (f < n_capsules and lazy[slot, f] and slack < below):
             break
-        _measure(slot, f, store, radius, on_floor, cell, margin, inside_too)
+        _measure(slot, f, store, radius, on_floor, cell, margin, inside_too, hints)
     pairs = cell[6]
     if f < n_capsules:
         return slack, distance[slot, f], f, nearest[slot, f], bounded[slot, f]
@@ -211,6 +213,7 @@ def cycle_clearance(
         np.empty((_SLOTS, n_capsules, 2, 3)),
     )
     slot_u = np.zeros(_SLOTS)
+    hints = np.full((n_capsules, kind.shape[0]), -1, dtype=np.int64)  # nearest mesh triangles
     users = np.zeros(_SLOTS, dtype=np.int64)
     stack = np.empty((_SLOTS, 4), dtype=np.int64)  # k0, k1, slot of k0, slot of k1
     q, poses_r, poses_t = np.empty(n), np.empty((n + 1, 3, 3)), np.empty((n + 1, 3))
@@ -229,9 +232,9 @@ def cycle_clearance(
                 q[j] = q_start[m, j] + delta[m, j] * progress[k]
             body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
             capsule_ends(poses_r, poses_t, body, a, b, store[4][slot])
-            _measure(slot, -1, store, radius, on_floor, local_cell, margin, k == 0)
+            _measure(slot, -1, store, radius, on_floor, local_cell, margin, k == 0, hints)
             slot_u[slot] = k / steps
-            look = (radius, on_floor, local_cell, k == 0)
+            look = (radius, on_floor, local_cell, k == 0, hints)
             slack, d, c, o, bound = _tightest(slot, store, margin, best[0], *look)
             if slack < best[0]:
                 best = (slack, d, c, o, m, slot_u[slot], bound)
@@ -254,8 +257,9 @@ def cycle_clearance(
                 if f < n_capsules and (store[2][s0, f] or store[2][s1, f]):
                     for end in (s0, s1):  # a lazy bound failed: make it exact and look again
                         if store[2][end, f]:
-                            _measure(end, f, store, radius, on_floor, local_cell, margin, slot_u[end] == 0.0)
-                            look = (radius, on_floor, local_cell, slot_u[end] == 0.0)
+                            start = slot_u[end] == 0.0
+                            _measure(end, f, store, radius, on_floor, local_cell, margin, start, hints)
+                            look = (radius, on_floor, local_cell, start, hints)
                             slack, d, c, o, bound = _tightest(end, store, margin, best[0], *look)
                             if slack < best[0]:
                                 best = (slack, d, c, o, m, slot_u[end], bound)
@@ -271,11 +275,10 @@ def cycle_clearance(
                     q[j] = q_start[m, j] + delta[m, j] * progress[km]
                 body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
                 capsule_ends(poses_r, poses_t, body, a, b, store[4][sm])
-                _measure(sm, -1, store, radius, on_floor, local_cell, margin, False)
+                _measure(sm, -1, store, radius, on_floor, local_cell, margin, False, hints)
                 slot_u[sm] = km / steps
-                slack, d, c, o, bound = _tightest(
-                    sm, store, margin, best[0], radius, on_floor, local_cell, False
-                )
+                look = (radius, on_floor, local_cell, False, hints)
+                slack, d, c, o, bound = _tightest(sm, store, margin, best[0], *look)
                 if slack < best[0]:
                     best = (slack, d, c, o, m, slot_u[sm], bound)
                 if slack < 0:

@@ -115,6 +115,7 @@ def capsule_distance(
     sure: float,
     exact_below: float,
     inside_too: bool,
+    hints: np.ndarray,
 ) -> tuple[float, int, bool]:
     """How far capsule ``c`` (world ends (C, 2, 3)) is from the active obstacles and the floor
     (if ``on_floor[c]``), what it nears (an obstacle's index, :data:`FLOOR` or :data:`NOTHING`),
@@ -125,7 +126,8 @@ def capsule_distance(
     ``sure``. Otherwise the distance is exact (for a mesh, exact up to ``exact_below`` and
     bounded beyond: :func:`.mesh.segment_mesh_distance`). A mesh's distance is to its surface;
     ``inside_too`` also asks whether the capsule lies inside it (negative): along a path whose
-    samples pass, no capsule crosses a surface, so one that starts outside stays out.
+    samples pass, no capsule crosses a surface, so one that starts outside stays out. ``hints``
+    (O,) holds the capsule's nearest triangle of each mesh at the last call (-1: none).
     """
     kind, size, rotation, translation, active, floor_z, _, root, vertices, triangles, tree = cell
     best, code, bounded = np.inf, NOTHING, False
@@ -152,9 +154,8 @@ def capsule_distance(
         _into_frame(rot, pos, ends[c, 1], local[1])
         if root[o] >= 0:  # nothing nearer than the best so far, or than sure, is worth finding
             far, below = min(best, sure) + radius[c], exact_below + radius[c]
-            d = segment_solid_distance(
-                local[0], local[1], vertices, triangles, tree, root[o], inside_too, far, below
-            )
+            mesh = (vertices, triangles, tree, root[o])
+            d = segment_solid_distance(local[0], local[1], *mesh, inside_too, far, below, hints, o)
             if d - radius[c] < best:
                 best, code, bounded = d - radius[c], o, d >= below  # at far: nothing nearer
             continue
@@ -218,7 +219,10 @@ def pedestal_contacts(
             b = to_frame(rotation[o], translation[o], top)
             if root[o] >= 0:
                 far = margin_m[o] + footprint_radius_m
-                d = segment_solid_distance(a, b, vertices, triangles, tree, root[o], True, far, far)
+                no_hints = np.full(kind.shape[0], -1, dtype=np.int64)
+                d = segment_solid_distance(
+                    a, b, vertices, triangles, tree, root[o], True, far, far, no_hints, o
+                )
             else:
                 d = segment_shape_distance(kind[o], size[o], a, b)[0]
             if d - footprint_radius_m < margin_m[o]:
@@ -243,6 +247,9 @@ def feature_distances(
     pairs = cell[6]
     n_capsules = ends.shape[0]
     for c in range(n_capsules):
-        distance[c], nearest[c], _ = capsule_distance(c, ends, radius, on_floor, cell, np.inf, np.inf, False)
+        no_hints = np.full(cell[0].shape[0], -1, dtype=np.int64)
+        distance[c], nearest[c], _ = capsule_distance(
+            c, ends, radius, on_floor, cell, np.inf, np.inf, False, no_hints
+        )
     for s in range(pairs.shape[0]):
         distance[n_capsules + s] = pair_distance(ends, radius, pairs[s, 0], pairs[s, 1])

@@ -207,7 +207,31 @@ def segment_mesh_distance(
     :data:`LOOSENESS` of the way from ``exact_below`` to the best so far are not opened, and the
     result is a lower bound that far below the best found. At or below ``exact_below`` it is
     exact (a contact is never softened)."""
+    return nearest_triangle(p0, p1, vertices, triangles, tree, root, best, exact_below, -1)[0]
+
+
+@numba.njit(cache=True, nogil=True)
+def nearest_triangle(
+    p0: FloatArray,
+    p1: FloatArray,
+    vertices: FloatArray,
+    triangles: np.ndarray,
+    tree: Tree,
+    root: int,
+    best: float,
+    exact_below: float,
+    hint: int,
+) -> tuple[float, int]:
+    """:func:`segment_mesh_distance` and the triangle attaining it (-1 if none is nearer than
+    ``best``), starting from the triangle ``hint`` (-1: none): the nearest one at the previous
+    sample of a path usually still is, and a good first distance prunes most of the tree."""
     low, high, child, start, count = tree
+    found = -1
+    if hint >= 0:
+        tri = triangles[hint]
+        d = segment_triangle_distance(p0, p1, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]])
+        if d < best:
+            best, found = d, hint
     stack = np.empty(64, dtype=np.int64)
     stack[0], top = root, 0
     while top >= 0:
@@ -219,7 +243,8 @@ def segment_mesh_distance(
             for t in range(start[node], start[node] + count[node]):
                 tri = triangles[t]
                 d = segment_triangle_distance(p0, p1, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]])
-                best = min(best, d)
+                if d < best:
+                    best, found = d, t
             continue
         # the nearer child on top, so that it is searched first and prunes the other
         first, second = child[node], child[node] + 1
@@ -227,7 +252,7 @@ def segment_mesh_distance(
             first, second = second, first
         stack[top + 1], stack[top + 2] = second, first
         top += 2
-    return best - LOOSENESS * max(best - exact_below, 0.0)
+    return best - LOOSENESS * max(best - exact_below, 0.0), found
 
 
 @numba.njit(cache=True, nogil=True)
@@ -275,11 +300,16 @@ def segment_solid_distance(
     inside_too: bool,
     best: float,
     exact_below: float,
+    hints: np.ndarray,
+    at: int,
 ) -> float:
     """:func:`segment_mesh_distance` (``best`` if nothing is nearer), negative (minus that
     distance) when ``inside_too`` and the segment lies inside the solid: a segment that crosses no
-    surface is all inside or all out."""
-    d = segment_mesh_distance(p0, p1, vertices, triangles, tree, root, best, exact_below)
+    surface is all inside or all out. ``hints[at]`` is the nearest triangle of the last call for
+    this capsule and mesh (-1: none), and is kept up to date (:func:`nearest_triangle`)."""
+    d, found = nearest_triangle(p0, p1, vertices, triangles, tree, root, best, exact_below, hints[at])
+    if found >= 0:
+        hints[at] = found
     if d > 0.0 and inside_too and point_in_mesh(p0, vertices, triangles, tree, root):
         return -d
     return d
