@@ -737,7 +737,22 @@ def test_a_mesh_box_and_the_primitive_box_give_the_same_verdicts_on_a_grid(clear
     assert (hit & same).sum() >= 3 and (hit & ~same).sum() >= 3
 
 
-def test_the_pedestal_in_a_mesh_box_is_caught_as_in_the_primitive():
+@pytest.mark.parametrize(
+    "radius",
+    [
+        0.02,
+        pytest.param(
+            0.0,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="BUG: pedestal_contacts asks the mesh for nothing nearer than margin + radius, "
+                "0 for a keep-out zone and the default footprint: every box is then left out, the "
+                "answer is 0 (not inside, not touching), and a pedestal in or across a mesh zone passes",
+            ),
+        ),
+    ],
+)
+def test_the_pedestal_in_a_mesh_box_is_caught_as_in_the_primitive(radius):
     rng = np.random.default_rng(29)
     local = rng.uniform(-1.4, 1.4, (60, 3)) * 0.5 * EXTENTS
     inside = (np.abs(local) < 0.5 * EXTENTS).all(axis=1)
@@ -750,7 +765,7 @@ def test_the_pedestal_in_a_mesh_box_is_caught_as_in_the_primitive():
                 obstacles=() if keep_out else (solid,),
                 keep_out=(solid,) if keep_out else (),
                 floor_z=floor,
-                footprint_radius_m=0.02,
+                footprint_radius_m=radius,
                 self_collision=False,
             )
             results.append(evaluate(PAPER, Task((MOVE,), cell=cell), bases))

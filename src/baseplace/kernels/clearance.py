@@ -42,8 +42,10 @@ from .distance import point_shape_distance, to_frame
 RESOLUTION_M = 1e-3
 #: The path parameter lives on a grid of 2**DEPTH steps per move, so intervals split exactly.
 DEPTH = 14
-#: Samples a depth-first split keeps alive at once: DEPTH + 2 intervals and their ends.
-_SLOTS = 2 * DEPTH + 8
+#: Pieces a move is cut into before any interval is checked.
+_FIRST_PIECES = 4
+#: Samples a depth-first split keeps alive at once: its first pieces' ends, and two per level.
+_SLOTS = 2 * DEPTH + _FIRST_PIECES + 8
 
 Chain4 = tuple[FloatArray, FloatArray, np.ndarray, FloatArray]
 #: Per slot of samples: feature distances (F,), what each capsule nears (C,), which capsules hold a
@@ -213,6 +215,7 @@ def cycle_clearance(
         np.empty((_SLOTS, n_capsules, 2, 3)),
     )
     slot_u = np.zeros(_SLOTS)
+    first_k = np.zeros(_FIRST_PIECES + 1, dtype=np.int64)
     hints = np.full((n_capsules, kind.shape[0]), -1, dtype=np.int64)  # nearest mesh triangles
     users = np.zeros(_SLOTS, dtype=np.int64)
     stack = np.empty((_SLOTS, 4), dtype=np.int64)  # k0, k1, slot of k0, slot of k1
@@ -227,7 +230,13 @@ def cycle_clearance(
             for j in range(n):
                 sweep[f] += abs(delta[m, j]) * weights[f, j]
         users[:] = 0
-        for slot, k in ((0, 0), (1, steps)):
+        # the move's first samples: its ends and where it is a quarter, half and three quarters of
+        # the way, all looked at before any is refined, so that a contact anywhere shows early
+        for piece in range(_FIRST_PIECES + 1):
+            slot = piece
+            k = int(np.searchsorted(progress, piece / _FIRST_PIECES))
+            k = steps if piece == _FIRST_PIECES else (0 if piece == 0 else min(max(k, 1), steps - 1))
+            first_k[piece] = k
             for j in range(n):
                 q[j] = q_start[m, j] + delta[m, j] * progress[k]
             body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
@@ -240,9 +249,13 @@ def cycle_clearance(
                 best = (slack, d, c, o, m, slot_u[slot], bound)
             if slack < 0:
                 return True, d, c, o, m, slot_u[slot], False
-        stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3] = 0, steps, 0, 1
-        users[0], users[1] = 1, 1
-        top = 0
+        top = -1
+        for piece in range(_FIRST_PIECES - 1, -1, -1):  # the first piece on top
+            top += 1
+            stack[top, 0], stack[top, 1] = first_k[piece], first_k[piece + 1]
+            stack[top, 2], stack[top, 3] = piece, piece + 1
+            users[piece] += 1
+            users[piece + 1] += 1
         while top >= 0:
             k0, k1, s0, s1 = stack[top]
             top -= 1
