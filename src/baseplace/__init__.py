@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"  # the sweep store records it
 
 if TYPE_CHECKING:
+    from .model.cell import Cell, Solid
     from .model.registry import BUILTIN_ROBOTS, load_robot
     from .model.robot import IKResult, RobotModel
     from .model.task import Criterion, Move, Task
@@ -19,6 +20,8 @@ if TYPE_CHECKING:
 
 #: Each public name -> the module that defines it.
 _HOMES = {
+    "Cell": ".model.cell",
+    "Solid": ".model.cell",
     "BUILTIN_ROBOTS": ".model.registry",
     "load_robot": ".model.registry",
     "IKResult": ".model.robot",
@@ -34,11 +37,13 @@ _HOMES = {
 
 __all__ = [
     "BUILTIN_ROBOTS",
+    "Cell",
     "Criterion",
     "IKResult",
     "Move",
     "PlacementProblem",
     "RobotModel",
+    "Solid",
     "Task",
     "compare",
     "cost_maps",

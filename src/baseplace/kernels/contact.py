@@ -218,11 +218,13 @@ def pedestal_contacts(
             a = to_frame(rotation[o], translation[o], foot)
             b = to_frame(rotation[o], translation[o], top)
             if root[o] >= 0:
-                far = margin_m[o] + footprint_radius_m
+                # a limit above zero: at 0 a pedestal inside the mesh would be cut off, unseen
+                far = margin_m[o] + footprint_radius_m + 1e-9
                 no_hints = np.full(kind.shape[0], -1, dtype=np.int64)
-                d = segment_solid_distance(
-                    a, b, vertices, triangles, tree, root[o], True, far, far, no_hints, o
-                )
+                mesh = (vertices, triangles, tree, root[o])
+                d = segment_solid_distance(a, b, *mesh, True, far, far, no_hints, o)
+                if d <= 0.0:  # on or across the surface: partly inside
+                    d = -1e-12
             else:
                 d = segment_shape_distance(kind[o], size[o], a, b)[0]
             if d - footprint_radius_m < margin_m[o]:

@@ -95,10 +95,23 @@ def _gap(p: Vec, a: Vec, u: Vec, t: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
+def _segment_point(p: Vec, a: Vec, b: Vec) -> float:
+    """Distance from ``p`` to the segment ``a``-``b`` (which may be a point)."""
+    u = _sub(b, a)
+    length2 = _dot(u, u)
+    t = 0.0 if length2 <= 0.0 else min(max(_dot(_sub(p, a), u) / length2, 0.0), 1.0)
+    return _gap(p, a, u, t)
+
+
+@numba.njit(cache=True, nogil=True)
 def _point_triangle(p: Vec, a: Vec, b: Vec, c: Vec) -> float:
     """Distance from a point to a triangle (Ericson, *Real-Time Collision Detection*, 5.1.5:
-    the Voronoi region of the nearest vertex, edge or face), on tuples: it runs per triangle."""
+    the Voronoi region of the nearest vertex, edge or face), on tuples: it runs per triangle. A
+    triangle of no area (a repeated corner, or three in a line) is its edges."""
     ab, ac, ap = _sub(b, a), _sub(c, a), _sub(p, a)
+    n = _cross(ab, ac)
+    if _dot(n, n) <= 1e-24 * _dot(ab, ab) * _dot(ac, ac) or _dot(n, n) == 0.0:
+        return min(_segment_point(p, a, b), _segment_point(p, b, c), _segment_point(p, c, a))
     d1, d2 = _dot(ab, ap), _dot(ac, ap)
     if d1 <= 0.0 and d2 <= 0.0:
         return math.sqrt(_dot(ap, ap))
@@ -107,17 +120,17 @@ def _point_triangle(p: Vec, a: Vec, b: Vec, c: Vec) -> float:
     if d3 >= 0.0 and d4 <= d3:
         return math.sqrt(_dot(bp, bp))
     vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0 and d1 - d3 > 0.0:
         return _gap(p, a, ab, d1 / (d1 - d3))
     cp = _sub(p, c)
     d5, d6 = _dot(ab, cp), _dot(ac, cp)
     if d6 >= 0.0 and d5 <= d6:
         return math.sqrt(_dot(cp, cp))
     vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0 and d2 - d6 > 0.0:
         return _gap(p, a, ac, d2 / (d2 - d6))
     va = d3 * d6 - d5 * d4
-    if va <= 0.0 and d4 - d3 >= 0.0 and d5 - d6 >= 0.0:
+    if va <= 0.0 and d4 - d3 >= 0.0 and d5 - d6 >= 0.0 and (d4 - d3) + (d5 - d6) > 0.0:
         return _gap(p, b, _sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6)))
     denom = 1.0 / (va + vb + vc)
     v, w = vb * denom, vc * denom
@@ -255,13 +268,22 @@ def nearest_triangle(
     return best - LOOSENESS * max(best - exact_below, 0.0), found
 
 
+#: Directions of the rays that decide inside from outside: generic (no mesh edge of an axis-aligned
+#: or diagonal face lies along them), and three of them voting, so that a ray through an edge or
+#: a vertex, counted twice or not at all, is outvoted.
+_RAYS = (
+    (0.3180271300710478, 0.5437560288311141, 0.7767943269015915),
+    (-0.6859943405700354, 0.3429971702850177, 0.6415476743423289),
+    (0.2867696798867245, -0.8317463591286154, 0.4752549627839451),
+)
+
+
 @numba.njit(cache=True, nogil=True)
-def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int) -> bool:
-    """Whether a point lies inside a closed mesh: an odd number of crossings of a ray from it (in
-    a direction no axis-aligned face is parallel to)."""
+def _crossings(
+    origin: Vec, direction: Vec, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int
+) -> int:
+    """How many triangles a ray from ``origin`` crosses."""
     low, high, child, start, count = tree
-    direction = (0.5773502691896258, 0.5773502691896257, 0.5773502691896259)
-    origin = _v(p)
     crossings = 0
     stack = np.empty(64, dtype=np.int64)
     stack[0], top = root, 0
@@ -271,22 +293,31 @@ def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tr
         # the ray leaves out a box it cannot enter (slab test)
         t_in, t_out = 0.0, np.inf
         for k in range(3):
-            t0, t1 = (low[node, k] - p[k]) / direction[k], (high[node, k] - p[k]) / direction[k]
+            t0, t1 = (low[node, k] - origin[k]) / direction[k], (high[node, k] - origin[k]) / direction[k]
             t_in, t_out = max(t_in, min(t0, t1)), min(t_out, max(t0, t1))
         if t_in > t_out:
             continue
         if count[node] > 0:
             for t in range(start[node], start[node] + count[node]):
                 tri = triangles[t]
-                hit = _meets(
-                    origin, direction, _v(vertices[tri[0]]), _v(vertices[tri[1]]), _v(vertices[tri[2]])
-                )
-                if hit > 0.0:
+                a, b, c = _v(vertices[tri[0]]), _v(vertices[tri[1]]), _v(vertices[tri[2]])
+                if _meets(origin, direction, a, b, c) > 0.0:
                     crossings += 1
             continue
         stack[top + 1], stack[top + 2] = child[node], child[node] + 1
         top += 2
-    return crossings % 2 == 1
+    return crossings
+
+
+@numba.njit(cache=True, nogil=True)
+def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int) -> bool:
+    """Whether a point lies inside a closed mesh: an odd number of crossings of a ray from it, by
+    the vote of three rays in generic directions (:data:`_RAYS`)."""
+    origin = _v(p)
+    votes = 0
+    for direction in _RAYS:
+        votes += _crossings(origin, direction, vertices, triangles, tree, root) % 2
+    return votes >= 2
 
 
 @numba.njit(cache=True, nogil=True)
@@ -310,8 +341,9 @@ def segment_solid_distance(
     d, found = nearest_triangle(p0, p1, vertices, triangles, tree, root, best, exact_below, hints[at])
     if found >= 0:
         hints[at] = found
-    if d > 0.0 and inside_too and point_in_mesh(p0, vertices, triangles, tree, root):
-        return -d
+    # d is 0 for a segment on the surface, or when nothing is nearer than a limit of 0
+    if d >= 0.0 and inside_too and point_in_mesh(p0, vertices, triangles, tree, root):
+        return -d if d > 0.0 else -1e-12
     return d
 
 
