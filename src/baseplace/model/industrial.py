@@ -291,10 +291,12 @@ def puma560() -> RobotModel:
 
 
 #: Collision capsules (:func:`~baseplace.model.collision.skeleton`) of the built-ins: one radius per
-#: body, base first [m]. Half the outer diameters of the joint housings and tubes as UR's and
-#: Unimation's product drawings show them, rounded up by a few millimetres: an estimate that
-#: covers the real arm, not the arm's CAD. The UR skeleton runs along the DH offsets, so the
-#: sideways offset of the real UR (the d4 of the table) lies in the forearm's frame.
+#: body, base first [m]. Estimates of half the outer diameters of the joint housings and tubes,
+#: rounded up; for the UR5e close to the capsules that hold the UR5's own collision meshes in
+#: example-robot-data (base 0.074, shoulder 0.083, forearm 0.077, wrists 0.045-0.053 m). They are
+#: not fitted to the arm's CAD, and the skeleton runs along the DH offsets (the real UR's sideways
+#: offset, the d4 of the table, lies in the forearm's frame), so the cover is approximate; a URDF
+#: with the maker's collision meshes gives capsules that provably hold them.
 UR_LINK_NAMES = (
     "base_link",
     "shoulder_link",
@@ -308,7 +310,7 @@ _UR5E_RADII = (0.08, 0.08, 0.065, 0.055, 0.05, 0.05, 0.045)
 _UR10E_RADII = (0.1, 0.1, 0.08, 0.065, 0.055, 0.055, 0.05)
 _PUMA_RADII = (0.12, 0.12, 0.1, 0.07, 0.06, 0.05, 0.04)
 _PUMA_LINK_NAMES = ("base", "link1", "link2", "link3", "link4", "link5", "link6")
-_CAPSULE_SOURCE = "capsules along the DH links, radii estimated from the maker's drawings (industrial.py)"
+_CAPSULE_SOURCE = "capsules along the DH links, radii estimated (model/industrial.py)"
 
 
 def _universal_robot(
