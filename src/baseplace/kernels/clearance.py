@@ -43,7 +43,7 @@ RESOLUTION_M = 1e-3
 #: The path parameter lives on a grid of 2**DEPTH steps per move, so intervals split exactly.
 DEPTH = 14
 #: Pieces a move is cut into before any interval is checked.
-_FIRST_PIECES = 4
+_FIRST_PIECES = 2
 #: Samples a depth-first split keeps alive at once: its first pieces' ends, and two per level.
 _SLOTS = 2 * DEPTH + _FIRST_PIECES + 8
 
@@ -230,8 +230,9 @@ def cycle_clearance(
             for j in range(n):
                 sweep[f] += abs(delta[m, j]) * weights[f, j]
         users[:] = 0
-        # the move's first samples: its ends and where it is a quarter, half and three quarters of
-        # the way, all looked at before any is refined, so that a contact anywhere shows early
+        # the move's first samples: its ends and where it is halfway, all looked at before any is
+        # refined, so that a contact in the middle shows early (more pieces cost a short cycle more
+        # than they save a long one: measured with benchmarks/bench_cell.py)
         for piece in range(_FIRST_PIECES + 1):
             slot = piece
             k = int(np.searchsorted(progress, piece / _FIRST_PIECES))
