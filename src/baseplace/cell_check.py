@@ -5,7 +5,7 @@ the rated limits (:mod:`baseplace.kernels.clearance`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Any
 
 import numpy as np
@@ -59,30 +59,13 @@ class CellCheck:
         solids = (*self.cell.obstacles, *self.cell.keep_out)
         return (*self.capsules.body_names, *(s.name for s in solids), "floor")
 
-    @cached_property
+    @property
     def self_pairs(self) -> NDArray[np.int64]:
-        if not self.cell.self_collision:
-            return np.zeros((0, 2), dtype=np.int64)
-        cell = self.cell
-        return self_collision_pairs(
-            self.robot.chain,
-            self.capsules,
-            self.robot.position_limits,
-            cell.self_collision_ignore,
-            cell.self_collision_check,
-        )
+        return _self_pairs(self.robot, self.cell)
 
-    @cached_property
+    @property
     def _meshes(self) -> tuple[Any, ...]:
-        """Every mesh obstacle's tree, joined: its root node (-1 for the primitives), vertices,
-        triangles, tree (:func:`~baseplace.kernels.mesh.join_trees`)."""
-        solids = (*self.cell.obstacles, *self.cell.keep_out)
-        roots, vertices, triangles, tree = join_trees(
-            [(s.vertices, s.triangles) for s in solids if s.kind == "mesh"]
-        )
-        root = np.full(len(solids), -1, dtype=np.int64)
-        root[[i for i, s in enumerate(solids) if s.kind == "mesh"]] = roots
-        return root, vertices, triangles, tree
+        return _meshes(self.cell)
 
     def _arrays(self, solids: tuple[Solid, ...]) -> CellArrays:
         """The kernels' cell of ``solids`` (the obstacles, or the obstacles and keep-out zones)."""
@@ -185,3 +168,30 @@ class CellCheck:
         move = np.where(near, move, -1)
         link, other = link.astype(np.int64), other.astype(np.int64)
         return Contacts(hit, distance, link, other, move, time_s, bound)
+
+
+# what a cell needs prepared once, not at every evaluation (a sweep evaluates step by step)
+@lru_cache(maxsize=16)
+def _self_pairs(robot: RobotModel, cell: Cell) -> NDArray[np.int64]:
+    if not cell.self_collision:
+        return np.zeros((0, 2), dtype=np.int64)
+    return self_collision_pairs(
+        robot.chain,
+        robot.collision,
+        robot.position_limits,
+        cell.self_collision_ignore,
+        cell.self_collision_check,
+    )
+
+
+@lru_cache(maxsize=16)
+def _meshes(cell: Cell) -> tuple[Any, ...]:
+    """Every mesh solid's tree, joined: each solid's root node (-1 for the primitives), vertices,
+    triangles, tree (:func:`~baseplace.kernels.mesh.join_trees`)."""
+    solids = (*cell.obstacles, *cell.keep_out)
+    roots, vertices, triangles, tree = join_trees(
+        [(s.vertices, s.triangles) for s in solids if s.kind == "mesh"]
+    )
+    root = np.full(len(solids), -1, dtype=np.int64)
+    root[[i for i, s in enumerate(solids) if s.kind == "mesh"]] = roots
+    return root, vertices, triangles, tree

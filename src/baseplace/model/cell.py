@@ -200,11 +200,6 @@ class Cell:
             object.__setattr__(self, what, pairs)
 
     @property
-    def is_empty(self) -> bool:
-        """Nothing to check but, possibly, the arm against itself."""
-        return not self.obstacles and not self.keep_out and self.floor_z is None
-
-    @property
     def meshes(self) -> tuple[Solid, ...]:
         """The mesh obstacles, in the order of :attr:`obstacles`."""
         return tuple(s for s in self.obstacles if s.kind == "mesh")
