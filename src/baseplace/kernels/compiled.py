@@ -77,12 +77,8 @@ def spread(work: int, threshold: int) -> bool:
 
 def _as_worker(fn: Callable[[T], R]) -> Callable[[T], R]:
     def run(item: T) -> R:
-        was = getattr(_WORKER, "busy", False)
         _WORKER.busy = True
-        try:
-            return fn(item)
-        finally:
-            _WORKER.busy = was
+        return fn(item)
 
     return run
 
@@ -92,15 +88,12 @@ def map_on_threads(fn: Callable[[T], R], items: Sequence[T]) -> list[R]:
 
     For batches that each go through numpy and compiled (``nogil``) kernels: a whole batch per
     thread keeps both cores busy through the numpy steps too, where numba's ``prange`` inside one
-    batch leaves them serial. Every kernel runs its serial copy here (:func:`spread`), even for a
-    single item run in the caller's thread: the parallel copy may round differently, and a batch
-    must give the same bits however it was scheduled. The results come in the order of ``items``.
+    batch leaves them serial. Inside a worker every kernel runs its serial copy (:func:`spread`).
+    The results come in the order of ``items``, each computed exactly as on one thread.
     """
     threads = thread_count()
     if threads < 2 or len(items) < 2:
-        # on the serial copies too: a batch gives the same bits whether it came alone or with
-        # others (a Dask task of one chunk, a local pass of many)
-        return [_as_worker(fn)(item) for item in items]
+        return [fn(item) for item in items]
     with _POOLS_LOCK:
         if threads not in _POOLS:
             _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="baseplace")
