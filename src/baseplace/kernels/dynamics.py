@@ -26,7 +26,7 @@ from .compiled import serial_and_parallel, spread
 _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
 
-@numba.njit(cache=True, fastmath={"contract"}, nogil=True)
+@numba.njit(cache=True, nogil=True)
 def rnea_block(
     q: FloatArray,
     qd: FloatArray,

@@ -75,7 +75,7 @@ def _fused(
 
 
 _fused_serial, _fused_parallel = serial_and_parallel(
-    _fused, cache=True, nogil=True, fastmath={"contract"}, error_model="numpy"
+    _fused, cache=True, nogil=True, error_model="numpy"
 )
 
 

@@ -211,7 +211,7 @@ def _abs_integral(
     return out + abs(total - previous)
 
 
-@numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def element_criteria(
     tau: FloatArray,
     qd: FloatArray,
@@ -261,7 +261,7 @@ def _move_criteria(
 
 
 _move_criteria_serial, _move_criteria_parallel = serial_and_parallel(
-    _move_criteria, cache=True, nogil=True, fastmath={"contract"}, error_model="numpy"
+    _move_criteria, cache=True, nogil=True, error_model="numpy"
 )
 
 

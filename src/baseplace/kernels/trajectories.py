@@ -134,7 +134,7 @@ def sample_pieces(
     return q, qd, qdd
 
 
-@numba.njit(cache=True, nogil=True, fastmath={"contract"})
+@numba.njit(cache=True, nogil=True)
 def along_path(start: float, delta: float, s: float, ds: float, dds: float) -> tuple[float, float, float]:
     """Position, rate and acceleration of one joint at one sample of a path ``start + delta s(u)``:
     the one place every compiled kernel computes them."""
