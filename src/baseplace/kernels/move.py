@@ -74,9 +74,7 @@ def _fused(
         )
 
 
-_fused_serial, _fused_parallel = serial_and_parallel(
-    _fused, cache=True, nogil=True, error_model="numpy"
-)
+_fused_serial, _fused_parallel = serial_and_parallel(_fused, cache=True, nogil=True, error_model="numpy")
 
 
 def move_criteria_of_paths(
