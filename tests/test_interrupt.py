@@ -75,3 +75,21 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
     assert final.returncode == 0, err
     _check_complete(out)
     assert (out / "map.npz").is_file() and not (out / "map.sweep").exists()
+
+
+@pytest.mark.parametrize("error", [ValueError("can't close the ZIP file"), OSError(5, "I/O error")])
+def test_an_error_that_the_signal_caused_is_reported_as_the_signal(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], error: Exception
+) -> None:
+    """A signal can land inside a library's cleanup, which then raises something else (numpy's
+    ``savez`` closing a half-written zip raises ValueError): the command still ends as the signal."""
+    import baseplace.cli as cli
+    from baseplace.cli import signals
+
+    def run(raw: list[str], debug: bool) -> int:
+        signals._received.append(signal.SIGTERM)  # as the handler records it before raising
+        raise error
+
+    monkeypatch.setattr(cli, "_run", run)
+    assert cli.main(["map", "task.yaml"]) == STATUS[signal.SIGTERM]
+    assert capsys.readouterr().err.splitlines() == ["baseplace: error: terminated"]

@@ -230,7 +230,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     debug = "--debug" in raw
     try:
         with signals.handled(own_process=argv is None):
-            status = _run(raw, debug)
+            try:
+                status = _run(raw, debug)
+            except Exception:
+                # an error that the signal caused on its way (numpy closing a half-written zip
+                # raises ValueError) is reported as the signal
+                signals.check()
+                raise
             signals.check()  # a signal swallowed on its way still ends the command as one
             return status
     except KeyboardInterrupt as exc:
@@ -259,6 +265,7 @@ def _run(raw: list[str], debug: bool) -> int:
             warnings.showwarning = _warn
             return commands.run(args)
     except (TaskFileError, InputError, UsageError) as exc:
+        signals.check()
         if debug:
             raise
         return _fail(str(exc))
@@ -268,6 +275,7 @@ def _run(raw: list[str], debug: bool) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except OSError as exc:
+        signals.check()
         if debug:
             raise
         return _fail(f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "), status=1)
