@@ -1,23 +1,26 @@
-"""How close does each search method get to the exhaustive optimum at 500 evaluations?
+"""How close does each search method get to the exhaustive optimum, budget by budget?
 
-For the paper's Examples 3, 4 and 5 (points from docs/conventions.md) and 20 seeded random tasks, the
-exhaustive search gives the true optimum on the grid; every method then runs for 20 seeds at a
-budget of 500 distinct evaluations, starting from the task's human base. The table gives the
-median and worst gap to the optimum (%), how often the optimum itself was found, the median
-number of distinct evaluations and the median wall time.
+For every task the exhaustive search gives the true optimum on the grid; every method then runs
+for several seeds at each budget of distinct evaluations, from the task's human base. Per group of
+tasks, method and budget the table gives the median, 90th percentile and worst gap to the optimum
+(%), the share of runs that hit the optimum, and the median number of distinct evaluations.
+``auto`` runs with ``max_exhaustive=0`` (the exhaustive path off), so it is measured as the search
+it falls back to; its certificates are counted apart.
 
-Choices (ours, not the paper's):
+Tasks (choices ours, not the paper's):
 
-- Example 4's grid is x, y in -2:0.02:2 (201 x 201, as the other examples), z = 0, and its human
-  base [0, 0, 0] (midway between P_A and P_B, the "symmetry" placement the paper discusses).
-- Example 3 is also run under PACS-T with gamma = 1 ("ex3 pacs-t"), where "pacs" is the PACS-T
-  search (the same algorithm, another objective).
-- Random tasks: 1 or 2 moves of 1 s between 2 or 3 wrist points, drawn (seeded) until every point
-  is within reach (0.15 m to 1.95 m of the shoulder) from at least 70% of the grid
-  x, y in -1:0.01:1, z = 0; the human base is the grid's centre [0, 0, 0].
+- 2-D, paper arm: the paper's Examples 3, 4 and 5 (points from docs/conventions.md; Example 4's
+  grid x, y in -2:0.02:2, z = 0, human base [0, 0, 0]), Example 3 under PACS-T (gamma = 1), and
+  20 seeded random tasks: 1 or 2 moves of 1 s between 2 or 3 wrist points, each within reach
+  (0.15 m to 1.95 m of the shoulder) from at least 70% of the grid x, y in -1:0.01:1, z = 0.
+- 2-D, UR5e: 4 seeded random tasks of 2 or 3 tool poses pointing down, 0.3 m to 0.7 m from the
+  grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 4 seeded random tasks
+  over x, y in -1:0.02:1, z in -0.5:0.01:0.5.
 
-Run ``python benchmarks/bench_search.py`` (about 10 minutes on 2 cores with ``--jobs 2``) or
-``--quick`` for a smoke run (3 examples + 2 random tasks, 3 seeds).
+Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
+so that the run measures the searches, not the dynamics; about 20 minutes on 2 cores), or
+``--quick`` for a smoke run.
 """
 
 from __future__ import annotations
@@ -34,18 +37,19 @@ from baseplace.evaluate import make_objective
 from baseplace.search import SearchSpace, run_search
 
 #: label -> (method, extra parameters). "pacs" is the paper's PACS (MaxIt = budget // n_a, so
-#: repeats leave part of the distinct budget unspent); "pacs-all" keeps iterating until the distinct
-#: budget is spent (or 2000 iterations, 20 times the paper's), to separate the algorithm from the
-#: budget it uses.
+#: repeats leave part of the distinct budget unspent).
 METHODS: dict[str, tuple[str, dict]] = {
     "pacs": ("pacs", {}),
-    "pacs-all": ("pacs", {"max_iterations": 2000}),
     "random": ("random", {}),
     "de": ("de", {}),
     "cmaes": ("cmaes", {}),
+    "c2f": ("coarse-to-fine", {}),
+    "auto": ("auto", {"max_exhaustive": 0}),
 }
+BUDGETS = (100, 250, 500, 1000, 2000)
 SHOULDER_M = 1.0  # paper-arm: the shoulder is 1 m above the base
 REACH_M = (0.15, 1.95)  # kept inside the arm's 0..2 m reach from the shoulder
+DOWN = np.diag([1.0, -1.0, -1.0])  # a tool pointing down: roll 180 deg
 
 
 @dataclass(frozen=True)
@@ -57,21 +61,34 @@ class Case:
     initial: tuple[float, float, float]
     criterion: str = "index-ed"
     gamma: float = 1.0
+    robot: str = "paper-arm"
 
     def task(self) -> Task:
-        moves = tuple(Move(a, b) for a, b in zip(self.points[:-1], self.points[1:], strict=True))
+        targets = [np.array(p) for p in self.points]
+        if self.robot != "paper-arm":  # tool poses pointing down
+            targets = [_pose(p) for p in targets]
+        moves = tuple(Move(a, b) for a, b in zip(targets[:-1], targets[1:], strict=True))
         return Task(moves=moves)
 
     def space(self) -> SearchSpace:
         return SearchSpace.from_ranges(dict(self.ranges))
 
 
+def _pose(point: np.ndarray) -> np.ndarray:
+    pose = np.eye(4)
+    pose[:3, :3] = DOWN
+    pose[:3, 3] = point
+    return pose
+
+
 UNIT = (("x", "-1:0.01:1"), ("y", "-1:0.01:1"), ("z", 0.0))
+CUBE = (("x", "-1:0.02:1"), ("y", "-1:0.02:1"), ("z", "-0.5:0.01:0.5"))
+UR_SQUARE = (("x", "-0.4:0.02:0.4"), ("y", "-0.4:0.02:0.4"), ("z", 0.0))
 EXAMPLES = (
-    Case("ex3", "ex3", ((1.2, 0.8, 0.6), (1.4, -0.6, 1.2)), UNIT, (0.0, 0.0, 0.0)),
+    Case("ex3", "2-D paper arm", ((1.2, 0.8, 0.6), (1.4, -0.6, 1.2)), UNIT, (0.0, 0.0, 0.0)),
     Case(
         "ex3 pacs-t",
-        "ex3 pacs-t",
+        "2-D paper arm",
         ((1.2, 0.8, 0.6), (1.4, -0.6, 1.2)),
         UNIT,
         (0.0, 0.0, 0.0),
@@ -80,36 +97,66 @@ EXAMPLES = (
     ),
     Case(
         "ex4",
-        "ex4",
+        "2-D paper arm",
         ((0.8, 0.0, 1.0), (-0.8, 0.0, 1.15)),
         (("x", "-2:0.02:2"), ("y", "-2:0.02:2"), ("z", 0.0)),
         (0.0, 0.0, 0.0),
     ),
-    Case("ex5", "ex5", ((0.5, -1.0, 1.0), (-0.5, 1.0, 1.0)), UNIT, (-0.5, -0.5, 0.0)),
+    Case("ex5", "2-D paper arm", ((0.5, -1.0, 1.0), (-0.5, 1.0, 1.0)), UNIT, (-0.5, -0.5, 0.0)),
+)
+EXAMPLE_1 = Case(
+    "ex1",
+    "3-D paper arm",
+    ((0.2, -1.0, 0.8), (-1.0, 0.2, 1.3)),
+    (("x", "-1:0.01:0"), ("y", "-1:0.01:0"), ("z", "-0.5:0.01:0.5")),
+    (-0.4, -0.4, 0.0),
 )
 
 
 def reachable_fraction(point: np.ndarray, space: SearchSpace) -> float:
-    """Share of the grid's bases whose shoulder is within REACH_M of the point."""
+    """Share of the grid's (x, y) bases at z = 0 whose shoulder is within REACH_M of the point."""
     xx, yy = np.meshgrid(space.values[0], space.values[1], indexing="ij")
     d = np.sqrt((point[0] - xx) ** 2 + (point[1] - yy) ** 2 + (point[2] - SHOULDER_M) ** 2)
     return float(np.mean((d >= REACH_M[0]) & (d <= REACH_M[1])))
 
 
-def random_cases(n: int, seed: int = 2024) -> list[Case]:
+def random_cases(n: int, ranges: tuple, group: str, prefix: str, seed: int) -> list[Case]:
+    """Paper-arm tasks whose every point is within reach from >= 70% of the grid at z = 0."""
     rng = np.random.default_rng(seed)
     space = SearchSpace.from_ranges(dict(UNIT))
     cases = []
     while len(cases) < n:
         n_points = int(rng.integers(2, 4))
-        pts = []
+        pts: list[np.ndarray] = []
         while len(pts) < n_points:
             r, phi = np.sqrt(rng.uniform(0, 1)) * 1.3, rng.uniform(-np.pi, np.pi)
             p = np.array([r * np.cos(phi), r * np.sin(phi), rng.uniform(0.3, 1.7)])
             if reachable_fraction(p, space) >= 0.7 and all(np.linalg.norm(p - q) > 0.3 for q in pts):
                 pts.append(p)
         points = tuple(tuple(round(float(c), 3) for c in p) for p in pts)
-        cases.append(Case(f"r{len(cases):02d}", "random", points, UNIT, (0.0, 0.0, 0.0)))
+        cases.append(Case(f"{prefix}{len(cases):02d}", group, points, ranges, (0.0, 0.0, 0.0)))
+    return cases
+
+
+def ur_cases(n: int, seed: int = 7) -> list[Case]:
+    """UR5e tasks of tool poses pointing down around the grid's centre, drawn until the centre
+    (the human base) can do the task."""
+    rng = np.random.default_rng(seed)
+    robot = load_robot("ur5e")
+    cases: list[Case] = []
+    while len(cases) < n:
+        n_points = int(rng.integers(2, 4))
+        pts: list[np.ndarray] = []
+        while len(pts) < n_points:
+            r, phi = rng.uniform(0.3, 0.7), rng.uniform(-np.pi, np.pi)
+            p = np.array([r * np.cos(phi), r * np.sin(phi), rng.uniform(0.05, 0.5)])
+            if all(np.linalg.norm(p - q) > 0.25 for q in pts):
+                pts.append(p)
+        points = tuple(tuple(round(float(c), 3) for c in p) for p in pts)
+        case = Case(f"ur{len(cases):02d}", "2-D UR5e", points, UR_SQUARE, (0.0, 0.0, 0.0), robot="ur5e")
+        objective = make_objective(robot, case.task(), Criterion("index-ed"))
+        if np.isfinite(objective(np.zeros((1, 3)))[0]):
+            cases.append(case)
     return cases
 
 
@@ -122,43 +169,42 @@ def lookup_objective(cost_map: np.ndarray, space: SearchSpace):
     return objective
 
 
-def run_case(case: Case, seeds: int, budget: int, lookup: bool = False) -> dict:
-    robot = load_robot("paper-arm")
+def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = False) -> dict:
+    robot = load_robot(case.robot)
     objective = make_objective(robot, case.task(), Criterion(case.criterion, gamma=case.gamma))
     space = case.space()
-    exhaustive = run_search("grid", objective, space, budget=None)
+    exhaustive = run_search("grid", objective, space, budget=None, max_points=space.size)
     assert exhaustive.cost_map is not None
     opt = exhaustive.best_cost
     feasible_costs = exhaustive.cost_map[np.isfinite(exhaustive.cost_map)]
-    median = float(np.median(feasible_costs))
-    # Gaps are relative to the optimum, unless it is (near) zero, as signed energies can cancel
-    # (Example 5): then relative to the grid's median feasible cost.
-    scale = opt if opt > 1e-9 * median else median
+    median = float(np.median(feasible_costs)) if feasible_costs.size else np.nan
+    # Gaps are relative to the optimum, unless it is below 1% of the grid's median feasible cost,
+    # as signed energies can cancel (Example 5, c03): then relative to that 1%, so that a base of
+    # 0.05 J beside an optimum of 0.02 J does not count as 150% off.
+    scale = max(opt, 0.01 * median)
     human = float(objective(space.bases(space.nearest_indices(np.array(case.initial)))[None])[0])
-    runs: dict[str, list[tuple[float, int, float, float]]] = {m: [] for m in METHODS}
-    saving = human - opt  # what the search can save over the human base
     search_objective = lookup_objective(exhaustive.cost_map, space) if lookup else objective
-    for label, (method, params) in METHODS.items():
-        for seed in range(seeds):
-            r = run_search(
-                method,
-                search_objective,
-                space,
-                budget=budget,
-                seed=seed,
-                initial=np.array(case.initial),
-                **params,
-            )
-            gap = 100.0 * (r.best_cost - opt) / scale if np.isfinite(r.best_cost) else np.inf
-            missed = 100.0 * (r.best_cost - opt) / saving if saving > 0 else 0.0
-            runs[label].append((gap, r.evaluations, r.wall_s, missed))
+    runs: dict[tuple[str, int], list[tuple[float, int, float, str]]] = {}
+    for budget in budgets:
+        for label, (method, params) in METHODS.items():
+            for seed in range(seeds):
+                r = run_search(
+                    method,
+                    search_objective,
+                    space,
+                    budget=budget,
+                    seed=seed,
+                    initial=np.array(case.initial),
+                    **params,
+                )
+                gap = 100.0 * (r.best_cost - opt) / scale if np.isfinite(r.best_cost) else np.inf
+                runs.setdefault((label, budget), []).append((gap, r.evaluations, r.wall_s, r.certificate))
     return {
         "case": case,
         "optimum": opt,
         "optimum_base": exhaustive.best_base,
         "human": human,
         "scale": scale,
-        "median": median,
         "feasible": float(np.mean(np.isfinite(exhaustive.cost_map))),
         "grid_s": exhaustive.wall_s,
         "grid_points": space.size,
@@ -168,8 +214,8 @@ def run_case(case: Case, seeds: int, budget: int, lookup: bool = False) -> dict:
 
 def print_tasks(results: list[dict]) -> None:
     print(
-        f"{'task':12s} {'points':>7s} {'feasible':>8s} {'grid s':>7s} {'optimum':>10s} "
-        f"{'at base':>22s} {'human':>10s} {'human gap':>9s}"
+        f"{'task':12s} {'robot':9s} {'bases':>9s} {'feasible':>8s} {'grid s':>7s} {'optimum':>10s} "
+        f"{'at base':>24s} {'human gap':>9s}"
     )
     for res in results:
         c = res["case"]
@@ -177,47 +223,63 @@ def print_tasks(results: list[dict]) -> None:
         hgap = 100 * (hum - res["optimum"]) / res["scale"] if np.isfinite(hum) else np.inf
         base = np.array2string(res["optimum_base"], precision=2, separator=", ")
         print(
-            f"{c.name:12s} {res['grid_points']:7d} {100 * res['feasible']:7.1f}% "
-            f"{res['grid_s']:7.2f} {res['optimum']:10.3f} {base:>22s} {hum:10.3f} {hgap:8.1f}%"
-            + ("  (gaps relative to the median feasible cost)" if res["scale"] != res["optimum"] else "")
+            f"{c.name:12s} {c.robot:9s} {res['grid_points']:9d} {100 * res['feasible']:7.1f}% "
+            f"{res['grid_s']:7.2f} {res['optimum']:10.3f} {base:>24s} {hgap:8.1f}%"
+            + (
+                "  (gaps relative to 1% of the median feasible cost)"
+                if res["scale"] != res["optimum"]
+                else ""
+            )
         )
 
 
-def print_summary(results: list[dict], budget: int, seeds: int) -> None:
+def print_summary(results: list[dict], budgets: tuple[int, ...], seeds: int) -> None:
     groups: dict[str, list[dict]] = {}
     for res in results:
         groups.setdefault(res["case"].group, []).append(res)
-    groups["all"] = [r for r in results if r["case"].criterion == "index-ed"]
-    print(f"\nbudget {budget} distinct evaluations, {seeds} seeds per task and method")
-    print(
-        "gap: (best - optimum) / optimum; worst missed: (best - optimum) / (human - optimum), the "
-        "share of the possible saving over the human base that the worst run left"
-    )
+    print(f"\n{seeds} seeds per task, method and budget; gap = (best - optimum) / optimum")
     head = (
-        f"{'group':12s} {'method':9s} {'runs':>5s} {'median gap':>10s} {'worst gap':>10s} "
-        f"{'optimum hit':>11s} {'median evals':>12s} {'median wall s':>13s} {'worst missed':>12s}"
+        f"{'group':22s} {'method':7s} {'budget':>6s} {'runs':>5s} {'median':>8s} {'p90':>8s} "
+        f"{'worst':>8s} {'hit':>5s} {'evals':>6s} {'wall s':>7s}"
     )
     print(head)
     print("-" * len(head))
     for group, members in groups.items():
-        for method in METHODS:
-            rows = np.array([r for res in members for r in res["runs"][method]], dtype=float)
-            gaps, evals, wall, missed = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3]
-            name = "pacs-t" if method == "pacs" and members[0]["case"].criterion == "pacs-t" else method
-            label = f"{group} ({len(members)})" if len(members) > 1 else group
-            print(
-                f"{label:12s} {name:9s} {len(gaps):5d} {np.median(gaps):9.2f}% "
-                f"{np.max(gaps):9.2f}% {100 * np.mean(gaps <= 1e-9):10.0f}% "
-                f"{np.median(evals):12.0f} {np.median(wall):13.3f} {np.max(missed):11.1f}%"
+        label = f"{group} ({len(members)})"
+        for budget in budgets:
+            for method in METHODS:
+                rows = [r for res in members for r in res["runs"][(method, budget)]]
+                gaps = np.array([r[0] for r in rows])
+                evals = np.array([r[1] for r in rows])
+                wall = np.array([r[2] for r in rows])
+                print(
+                    f"{label:22s} {method:7s} {budget:6d} {len(gaps):5d} {np.median(gaps):7.2f}% "
+                    f"{np.percentile(gaps, 90):7.2f}% {np.max(gaps):7.2f}% "
+                    f"{100 * np.mean(gaps <= 1e-9):4.0f}% {np.median(evals):6.0f} {np.median(wall):7.3f}"
+                )
+            print()
+    print("auto's certificates (share of runs; 'agree': both searches ended at the certified base):")
+    for group, members in groups.items():
+        for budget in budgets:
+            rows = [r for res in members for r in res["runs"][("auto", budget)]]
+            kinds: dict[str, list[float]] = {}
+            for gap, _, _, cert in rows:
+                kind = "agree" if "agree" in cert else ("local" if "local" in cert else cert)
+                kinds.setdefault(kind, []).append(gap)
+            text = ", ".join(
+                f"{k} {100 * len(v) / len(rows):.0f}% (worst gap {max(v):.2f}%)"
+                for k, v in sorted(kinds.items())
             )
+            print(f"  {group:22s} {budget:6d}: {text}")
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="3 examples, 2 random tasks, 3 seeds")
-    parser.add_argument("--seeds", type=int, default=None, help="seeds per method (default 20)")
-    parser.add_argument("--random-tasks", type=int, default=None, help="default 20")
-    parser.add_argument("--budget", type=int, default=500)
+    parser.add_argument("--quick", action="store_true", help="2 examples, 2 random tasks, 2 seeds, 2 budgets")
+    parser.add_argument("--seeds", type=int, default=None, help="seeds per method (default 10)")
+    parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
+    parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
+    parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",
@@ -226,19 +288,27 @@ def main(argv: list[str] | None = None) -> int:
         "then measure the search alone)",
     )
     args = parser.parse_args(argv)
-    seeds = args.seeds or (3 if args.quick else 20)
+    seeds = args.seeds or (2 if args.quick else 10)
+    budgets = (
+        tuple(int(b) for b in args.budgets.split(","))
+        if args.budgets
+        else ((250, 500) if args.quick else BUDGETS)
+    )
     n_random = args.random_tasks if args.random_tasks is not None else (2 if args.quick else 20)
-    cases = [c for c in EXAMPLES if not (args.quick and c.criterion != "index-ed")]
-    cases += random_cases(n_random)
+    cases = [c for c in EXAMPLES if not (args.quick and c.name in ("ex3 pacs-t", "ex4"))]
+    cases += random_cases(n_random, UNIT, "2-D paper arm", "r", 2024)
+    cases += ur_cases(1 if args.quick else 4)
+    if not (args.no_3d or args.quick):
+        cases += [EXAMPLE_1, *random_cases(4, CUBE, "3-D paper arm", "c", 99)]
     t0 = time.perf_counter()
     if args.jobs > 1:
         with ProcessPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run_case, c, seeds, args.budget, args.lookup) for c in cases]
+            futures = [pool.submit(run_case, c, seeds, budgets, args.lookup) for c in cases]
             results = [f.result() for f in futures]
     else:
-        results = [run_case(c, seeds, args.budget, args.lookup) for c in cases]
+        results = [run_case(c, seeds, budgets, args.lookup) for c in cases]
     print_tasks(results)
-    print_summary(results, args.budget, seeds)
+    print_summary(results, budgets, seeds)
     if args.lookup:
         print("(--lookup: searches read the exhaustive cost map; wall times exclude the dynamics)")
     print(f"\ntotal {time.perf_counter() - t0:.0f} s")

@@ -93,7 +93,7 @@ search:
   y: "-0.16:0.04:0.56"
   z: 0.5
   yaw: "-180:90:90"
-method: pacs
+method: auto                   # exhaustive when this machine can afford it (about 10 s), else a certified search
 cell:                          # what the arm must not touch (1 cm clearance); figures draw it
   floor: 0.0
   clearance: 0.01

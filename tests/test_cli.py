@@ -104,15 +104,23 @@ def test_solve_json_by_subprocess(coarse: Path) -> None:
     doc = json.loads(proc.stdout)
     for key in ("method", "best_base", "best_cost", "evaluations", "wall_s", "history", "human", "best"):
         assert key in doc, key
-    assert doc["method"] == "pacs" and doc["evaluations"] <= 60
+    # auto, the default: a 441-base space is searched whole, whatever the budget
+    assert doc["method"] == "auto" and doc["certificate"] == "exact (exhaustive)"
+    assert doc["evaluations"] == 441 and doc["why"].startswith("exhaustive: ")
     assert doc["best_cost"] == pytest.approx(doc["best"]["index_ed"], rel=1e-12)
     assert doc["best_cost"] < doc["human"]["index_ed"]
-    assert doc["history"] == sorted(doc["history"], reverse=True)  # best so far never rises
+    history = [h for h in doc["history"] if h is not None]  # None: nothing feasible yet (inf)
+    assert history == sorted(history, reverse=True)  # best so far never rises
 
 
-@pytest.mark.parametrize("method", ["pacs-t", "grid", "random", "de", "cmaes"])
+@pytest.mark.parametrize(
+    "method", ["pacs", "pacs-t", "grid", "random", "de", "cmaes", "coarse-to-fine", "auto"]
+)
 def test_solve_every_method(capsys: pytest.CaptureFixture[str], coarse: Path, method: str) -> None:
-    status, out, _ = run_main(capsys, "solve", str(coarse), "--method", method, "--budget", "40", "--json")
+    extra = ["--max-exhaustive", "0"] if method == "auto" else []
+    status, out, _ = run_main(
+        capsys, "solve", str(coarse), "--method", method, "--budget", "40", "--json", *extra
+    )
     assert status == 0
     doc = json.loads(out)
     assert doc["method"] == method
@@ -180,7 +188,7 @@ def test_compare_table_and_figures(capsys: pytest.CaptureFixture[str], coarse: P
     strategies = [r["strategy"] for r in doc["rows"]]
     gammas = ("gamma=0", "gamma=1", "gamma=2", "gamma=4")
     assert strategies == (
-        ["Human", "PACS"]
+        ["Human", "PACS", "Auto (index-ed)"]
         + [f"PACS-T, {g}" for g in gammas]
         + ["Optimum, index-ed"]
         + [f"Optimum, {g}" for g in gammas]
@@ -189,6 +197,8 @@ def test_compare_table_and_figures(capsys: pytest.CaptureFixture[str], coarse: P
     assert rows["Optimum, index-ed"]["index_ed"] <= rows["PACS"]["index_ed"] + 1e-9
     assert rows["Optimum, gamma=0"]["energy_j"] <= rows["PACS-T, gamma=0"]["energy_j"] + 1e-9
     assert rows["Optimum, index-ed"]["evaluations"] == 441
+    # auto searched the 441 bases whole: the optimum's row, exactly
+    assert rows["Auto (index-ed)"]["index_ed"] == rows["Optimum, index-ed"]["index_ed"]
     for r in doc["rows"]:
         assert {"base", "index_ed", "energy_j", "critic_torque_nm", "evaluations", "wall_s"} <= set(r)
     names = {p.name for p in out_dir.iterdir()}

@@ -81,7 +81,8 @@ def test_grid_search_and_compare_on_a_scheduler_equal_the_local_run(
     assert without(there, "wall_s") == without(here, "wall_s")
     here = run_json(capsys, "compare", str(coarse), "--budget", "50")
     there = run_json(capsys, "compare", str(coarse), "--budget", "50", "--dask", scheduler)
-    assert without(there, "wall_s") == without(here, "wall_s")
+    # auto's "why" quotes the rate it measured: a timing, as wall_s is
+    assert without(there, "wall_s", "why") == without(here, "wall_s", "why")
     assert any(r["strategy"].startswith("Optimum") for r in there["rows"])
 
 

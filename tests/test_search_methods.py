@@ -14,6 +14,8 @@ def options(method, **extra):
     kw = {"budget": None, "chunk": 100} if method == "grid" else {"budget": BUDGET}
     if method in ("pacs", "pacs-t"):
         kw["initial"] = [0.0, 0.0, 0.0]
+    if method == "auto":  # the search it falls back to (its exhaustive path: test_search_auto)
+        kw["max_exhaustive"] = 0
     kw.update(extra)
     return kw
 
@@ -110,7 +112,7 @@ def test_registry_errors():
         run_search("aco", quadratic, tiny_space())
     with pytest.raises(TypeError):
         run_search("random", quadratic, tiny_space(), batchsize=3)
-    assert set(METHODS) == {"pacs", "pacs-t", "grid", "random", "de", "cmaes"}
+    assert set(METHODS) == {"pacs", "pacs-t", "grid", "random", "de", "cmaes", "coarse-to-fine", "auto"}
 
 
 def test_cache_counts_distinct_points_and_enforces_the_budget():

@@ -166,7 +166,8 @@ def test_the_method_table_is_what_the_task_file_accepts(
     assert main(["solve", str(coarse)]) == 2
     assert "q0 apply to pacs and pacs-t only, not to de" in capsys.readouterr().err
     for name, method in METHODS.items():
-        run = study.run_method(PROBLEM, name, budget=None if method.exhaustive else 30)
+        budget = None if method.exhaustive else 30  # auto: the portfolio, not the whole space
+        run = study.run_method(PROBLEM, name, budget=budget, params={"max_exhaustive": 0})
         assert run.result.method == name and run.label.startswith(method.label)
         assert run.result.evaluations <= (SPACE.size if method.exhaustive else 30)
 

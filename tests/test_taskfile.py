@@ -28,7 +28,7 @@ def test_minimal_file_and_defaults() -> None:
     assert tf.space.shape == (201, 201, 1)
     assert tf.space.size == 40_401
     assert tf.criterion.kind == "index-ed"
-    assert (tf.method.name, tf.method.seed, tf.method.budget, tf.method.params) == ("pacs", 0, None, {})
+    assert (tf.method.name, tf.method.seed, tf.method.budget, tf.method.params) == ("auto", 0, None, {})
     assert (tf.task.profile, tf.task.configuration, tf.task.payload_kg) == ("cubic", "auto", 0.0)
     assert_allclose(tf.human_base(), [0.0, 0.0, 0.0])
     assert_allclose(tf.task.moves[0].start, [1.2, 0.8, 0.6])

@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from .model.registry import BUILTIN_ROBOTS, load_robot
     from .model.robot import IKResult, RobotModel
     from .model.task import Criterion, Move, Task
-    from .study import PlacementProblem, compare, cost_maps, run_method  # type: ignore[no-redef]
+    from .study import PlacementProblem, compare, cost_maps, pareto_front, run_method  # type: ignore[no-redef]
 
 #: Each public name -> the module that defines it.
 _HOMES = {
@@ -32,6 +32,7 @@ _HOMES = {
     "PlacementProblem": ".study",
     "compare": ".study",
     "cost_maps": ".study",
+    "pareto_front": ".study",
     "run_method": ".study",
 }
 
@@ -47,6 +48,7 @@ __all__ = [
     "Task",
     "compare",
     "cost_maps",
+    "pareto_front",
     "load_robot",
     "run_method",
 ]

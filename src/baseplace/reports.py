@@ -191,7 +191,8 @@ def _yaw(record: Mapping[str, Any]) -> list[float]:
 
 def search_record(result: SearchResult) -> dict[str, Any]:
     """A search's answer and cost: method, best_base (and best_yaw_deg), best_cost, evaluations,
-    wall_s, iterations, history (best-so-far cost per iteration), message, success, seed."""
+    wall_s, iterations, history (best-so-far cost per iteration), message, success, seed,
+    certificate (how the optimum is known) and, for ``auto``, why it chose its path."""
     base = base_record(result.best_base)
     out: dict[str, Any] = {
         "method": result.method,
@@ -204,7 +205,10 @@ def search_record(result: SearchResult) -> dict[str, Any]:
         "message": result.message,
         "success": result.success,
         "seed": result.seed,
+        "certificate": result.certificate,
     }
+    if "why" in result.info:
+        out["why"] = result.info["why"]
     if "yaw_deg" in base:
         out["best_yaw_deg"] = base["yaw_deg"]
     return out

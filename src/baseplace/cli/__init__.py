@@ -92,6 +92,13 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _count(text: str) -> int:
+    value = _whole_number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number of bases >= 0, got {value}")
+    return value
+
+
 def _seed(text: str) -> int:
     value = _whole_number(text)
     if value < 0:
@@ -124,8 +131,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     pacs = METHODS["pacs"].parameters
     budget_help = (
-        f"distinct evaluations (default {DEFAULT_BUDGET}; PACS: {int(pacs['max_iterations'])} "
-        f"iterations x {int(pacs['n_ants'])} ants)"
+        f"distinct evaluations (default {DEFAULT_BUDGET}; auto: 500 on 2-D spaces, 2000 on larger; "
+        f"PACS: {int(pacs['max_iterations'] or 0)} iterations x {int(pacs['n_ants'] or 0)} ants)"
     )
     common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print one JSON document on stdout")
@@ -153,6 +160,15 @@ def build_parser() -> argparse.ArgumentParser:
             help="largest exhaustive search run (default %(default)s bases)",
         )
 
+    def max_exhaustive_option(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--max-exhaustive",
+            type=_count,
+            metavar="N",
+            help="auto: search every base when the space has at most N (default: what this machine "
+            "evaluates in about 10 s, measured at run time; 0: never)",
+        )
+
     def dask_option(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--dask",
@@ -178,10 +194,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("task", help="task file (YAML)")
     p.add_argument(
-        "--method", choices=list(METHODS), help="search method (default: the task file's, else pacs)"
+        "--method", choices=list(METHODS), help="search method (default: the task file's, else auto)"
     )
     p.add_argument("--seed", type=_seed, help="random seed (default: the task file's, else 0)")
     p.add_argument("--budget", type=_positive_int, help=budget_help)
+    max_exhaustive_option(p)
     max_grid_option(p)
     dask_option(p)
     criterion_options(p)
@@ -194,11 +211,32 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, help="random seed of every search (default: the task file's, else 0)"
     )
     p.add_argument("--budget", type=_positive_int, help="distinct evaluations per search")
+    max_exhaustive_option(p)
     max_grid_option(p)
     dask_option(p)
 
     p = sub.add_parser("map", parents=[common], help="the cost over the whole search space (data and figure)")
     p.add_argument("task", help="task file (YAML)")
+    max_grid_option(p)
+    dask_option(p)
+    criterion_options(p)
+
+    p = sub.add_parser(
+        "pareto", parents=[common], help="the trade-off front of two or three objectives (data and figure)"
+    )
+    p.add_argument("task", help="task file (YAML)")
+    p.add_argument(
+        "--objectives",
+        default="energy,critic-torque",
+        metavar="A,B[,C]",
+        help="two or three of energy, index-ed, absolute-work, critic-torque (default %(default)s)",
+    )
+    p.add_argument("--seed", type=_seed, help="seed of NSGA-II and of the PACS-T runs marked on the front")
+    p.add_argument(
+        "--budget",
+        type=_positive_int,
+        help="beyond --max-grid: distinct (base, configuration) pairs NSGA-II evaluates (default 2000)",
+    )
     max_grid_option(p)
     dask_option(p)
     criterion_options(p)
@@ -243,7 +281,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         if debug:
             raise
         stop = exc if isinstance(exc, signals.Interrupted) else signals.Interrupted(signal.SIGINT)
-        return _fail(stop.word, status=stop.status)
+        status = _fail(stop.word, status=stop.status)
+        if argv is None:
+            _end_now(status)
+        return status
+
+
+def _end_now(status: int) -> None:
+    """End the program's own process after a signal, its clean-up done (every ``finally`` has
+    run): with worker threads that the signal left mid-step, the interpreter's shutdown, which
+    joins them, once hung for minutes on a loaded machine."""
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(status)
 
 
 def _run(raw: list[str], debug: bool) -> int:

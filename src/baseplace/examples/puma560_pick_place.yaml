@@ -71,4 +71,4 @@ search:
   y: "-0.4:0.02:0.4"
   z: 0
   yaw: "-90:45:90"
-method: pacs
+method: auto                   # exhaustive when this machine can afford it (about 10 s), else a certified search

@@ -7,6 +7,7 @@ as PNG and SVG, atomically.
 
 from ._common import save
 from .arm import plot_arm_3d
+from .front import plot_front
 from .search import plot_convergence, plot_search_progress
 from .surface import plot_cost_map
 from .torques import plot_torque_profiles
@@ -14,6 +15,7 @@ from .torques import plot_torque_profiles
 __all__ = [
     "plot_arm_3d",
     "plot_convergence",
+    "plot_front",
     "plot_cost_map",
     "plot_search_progress",
     "plot_torque_profiles",

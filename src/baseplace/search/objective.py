@@ -128,6 +128,19 @@ class CachedObjective:
                     self.best_cost, self.best_flat = c, f
         return np.array([self._costs.get(f, np.inf) for f in flat.tolist()])
 
+    def set_budget(self, budget: int | None) -> None:
+        """Change the budget (None: unlimited); a budget above the evaluations made clears
+        :attr:`exhausted`."""
+        self.budget = None if budget is None else min(int(budget), self.space.size)
+        self.exhausted = self.budget is not None and self.evaluations >= self.budget and self.exhausted
+
+    def cost_map(self) -> NDArray[np.float64]:
+        """Costs (space.size,) in flat (C) order: NaN where not evaluated."""
+        costs = np.full(self.space.size, np.nan)
+        if self._order:
+            costs[np.array(self._order, dtype=np.int64)] = [self._costs[f] for f in self._order]
+        return costs
+
     def evaluated_indices(self) -> NDArray[np.intp]:
         """Indices (evaluations, d) of the distinct points evaluated, in evaluation order."""
         if not self._order:

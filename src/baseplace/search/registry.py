@@ -31,9 +31,9 @@ class Method:
         The module of ``baseplace.search`` whose ``function`` runs it.
     function : str
         ``function(objective, space, *, budget, seed, callback, initial, **parameters)``.
-    parameters : mapping of str to float
+    parameters : mapping of str to float or None
         The parameters a task file may set for this method (beyond seed and budget), with their
-        defaults.
+        defaults (None: the method chooses at run time).
     exhaustive : bool
         Evaluates every base of the space (no budget).
     """
@@ -42,7 +42,7 @@ class Method:
     label: str
     module: str
     function: str = "run"
-    parameters: Mapping[str, float] = field(default_factory=dict)
+    parameters: Mapping[str, float | None] = field(default_factory=dict)
     exhaustive: bool = False
 
     def run(self, objective: Objective, space: SearchSpace, **kwargs: Any) -> SearchResult:
@@ -65,6 +65,8 @@ METHODS: dict[str, Method] = {
         Method("random", "Random", "random_search"),
         Method("de", "DE", "de"),
         Method("cmaes", "CMA-ES", "cma"),
+        Method("coarse-to-fine", "Coarse-to-fine", "coarse_to_fine"),
+        Method("auto", "Auto", "auto", parameters={"max_exhaustive": None}),
     )
 }
 

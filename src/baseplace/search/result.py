@@ -18,6 +18,10 @@ Callback = Callable[["SearchResult"], Any]
 STOPPED_BY_CALLBACK = "stopped by the callback"
 NOTHING_FEASIBLE = "no feasible base was found"
 
+#: How sure a result is of being the optimum of the grid: every base evaluated, or nothing shown.
+EXACT = "exact (exhaustive)"
+NOT_CONFIRMED = "not confirmed"
+
 
 class ParameterError(ValueError):
     """A search parameter out of its range (``parameter`` names it, e.g. ``"budget"``): the
@@ -62,6 +66,10 @@ class SearchResult:
         Exhaustive search only: every grid point's cost (NaN where not evaluated).
     info : dict
         Method-specific details (e.g. PACS's final pheromones, the parameters used).
+    certificate : str
+        How the best base is known to be the grid's optimum: :data:`EXACT` when every base was
+        evaluated, a local-optimality statement from ``auto`` (``"local optimum within 2 grid
+        steps; two independent searches agree"``), otherwise :data:`NOT_CONFIRMED`.
     """
 
     best_base: NDArray[np.float64]
@@ -79,6 +87,7 @@ class SearchResult:
     objective_calls: int = 0
     cost_map: NDArray[np.float64] | None = None
     info: dict[str, Any] = field(default_factory=dict)
+    certificate: str = NOT_CONFIRMED
 
     @property
     def feasible(self) -> bool:
@@ -103,6 +112,7 @@ def build_result(
     success: bool | None = None,
     info: dict[str, Any] | None = None,
     cost_map: NDArray[np.float64] | None = None,
+    certificate: str | None = None,
 ) -> SearchResult:
     """The one way a :class:`SearchResult` is made, by every strategy.
 
@@ -129,6 +139,9 @@ def build_result(
         Whether a feasible base was found, unless given (False for a run cut short).
     info : dict, optional
     cost_map : ndarray, shape space.shape, optional
+    certificate : str, optional
+        See :attr:`SearchResult.certificate`; by default :data:`EXACT` when ``evaluations``
+        covers the space, else :data:`NOT_CONFIRMED`.
     """
     found = bool(np.isfinite(best_cost)) and best_flat >= 0
     if found:
@@ -154,6 +167,7 @@ def build_result(
         objective_calls=objective_calls,
         cost_map=cost_map,
         info={} if info is None else info,
+        certificate=certificate or (EXACT if evaluations >= space.size else NOT_CONFIRMED),
     )
 
 

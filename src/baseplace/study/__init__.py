@@ -28,6 +28,7 @@ from .figure_data import (
     task_points,
     torque_profile,
 )
+from .fronts import OBJECTIVES, Front, non_dominated, pareto_front, parse_objectives
 from .problem import InputError, PlacementProblem, Progress, quiet
 from .remote import LOCAL, ReadAhead, Remote, connect, sweep_chunk
 from .searches import Run, method_label, run_method
@@ -35,6 +36,11 @@ from .summary import Improvement, cost_under, improvement
 from .table import HUMAN, OPTIMUM, SEARCH, TABLE_GAMMAS, Comparison, Row, compare, table_criteria
 
 __all__ = [
+    "OBJECTIVES",
+    "Front",
+    "non_dominated",
+    "pareto_front",
+    "parse_objectives",
     "DEFAULT_MAX_GRID",
     "HUMAN",
     "LOCAL",

@@ -58,7 +58,7 @@ def run_method(
     *,
     seed: int | None = 0,
     budget: int | None = None,
-    params: Mapping[str, float] | None = None,
+    params: Mapping[str, float | None] | None = None,
     label: str | None = None,
     max_grid: int = DEFAULT_MAX_GRID,
     progress: Progress = quiet,
@@ -105,6 +105,8 @@ def run_method(
     space = problem.space
     kwargs: dict[str, Any] = {"initial": problem.human_base()}
     kwargs.update({k: v for k, v in (params or {}).items() if k in info.parameters})
+    if info.name == "auto":
+        kwargs["chunk"] = sweep_chunk(problem.robot, problem.task)
     if info.exhaustive:
         check_grid_size(problem, max_grid)
         budget = None
@@ -207,8 +209,8 @@ def _expected_iterations(name: str, budget: int | None, kwargs: Mapping[str, Any
     if "n_ants" in parameters:
         if "max_iterations" in kwargs:
             return int(kwargs["max_iterations"])
-        ants = int(kwargs.get("n_ants", parameters["n_ants"]))
-        return int(budget // ants) if budget is not None else int(parameters["max_iterations"])
+        ants = int(kwargs.get("n_ants", parameters["n_ants"]) or 1)
+        return int(budget // ants) if budget is not None else int(parameters["max_iterations"] or 0)
     if METHODS[name].exhaustive:
         return max(1, -(-size // int(kwargs["chunk"])))
     return 0

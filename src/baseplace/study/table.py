@@ -99,9 +99,10 @@ class Comparison:
 def table_criteria(
     criterion: Criterion, gammas: Sequence[float] = TABLE_GAMMAS
 ) -> list[tuple[str, Criterion]]:
-    """The (method, criterion) of every search row: PACS on index-ed, PACS-T at each gamma, all
-    with the joints and energy mode of ``criterion``."""
-    return [("pacs", criterion.with_kind("index-ed"))] + [
+    """The (method, criterion) of every search row: PACS and ``auto`` on index-ed, PACS-T at each
+    gamma, all with the joints and energy mode of ``criterion``."""
+    index_ed = criterion.with_kind("index-ed")
+    return [("pacs", index_ed), ("auto", index_ed)] + [
         ("pacs-t", criterion.with_kind("pacs-t", g)) for g in gammas
     ]
 
@@ -118,8 +119,8 @@ def compare(
     remote: Remote | None = None,
     store: str | Path | None = None,
 ) -> Comparison:
-    """The paper's Table 2: the human base, PACS, PACS-T at each gamma and the exhaustive optimum
-    of each of their criteria.
+    """The paper's Table 2 (the human base, PACS, PACS-T at each gamma and the exhaustive optimum
+    of each of their criteria), with ``auto`` beside PACS.
 
     Parameters
     ----------
@@ -185,7 +186,7 @@ def compare(
     maps_note = ""
     if problem.space.size <= max_grid:
         maps = cost_maps(problem, problem.criterion, step("exhaustive"), remote=remote, store=store)
-        for _, criterion in plans:
+        for criterion in dict.fromkeys(c for _, c in plans):  # one optimum per criterion
             base, _cost = maps.best(criterion)
             ev = problem.evaluate(base, criterion) if np.all(np.isfinite(base)) else None
             label = "Optimum, " + (

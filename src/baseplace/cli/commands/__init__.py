@@ -9,6 +9,7 @@ from collections.abc import Callable
 from .compare import cmd_compare, cmd_demo
 from .cost_map import cmd_map
 from .evaluate_solve import cmd_evaluate, cmd_solve
+from .front import cmd_pareto
 from .robots import cmd_export_urdf, cmd_robots
 from .shared import check_out
 
@@ -19,6 +20,7 @@ def run(args: argparse.Namespace) -> int:
         "solve": cmd_solve,
         "compare": cmd_compare,
         "map": cmd_map,
+        "pareto": cmd_pareto,
         "robots": cmd_robots,
         "export-urdf": cmd_export_urdf,
         "demo": cmd_demo,

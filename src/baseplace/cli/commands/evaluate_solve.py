@@ -100,6 +100,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
             task_line(tf),
             f"{result.label} minimising {criterion.label}, seed {res.seed}: {res.evaluations} evaluations "
             f"in {res.wall_s:.2f} s, {res.iterations} iterations ({res.message})",
+            *([f"auto chose {res.info['why']}"] if "why" in res.info else []),
+            f"Optimum: {res.certificate}",
             "",
             reports.format_evaluations(
                 [human_rec, best_rec],

@@ -109,14 +109,17 @@ def criterion_from_args(args: argparse.Namespace, tf: TaskFile, method: str = ""
 
 
 def search_settings(args: argparse.Namespace, tf: TaskFile) -> dict[str, Any]:
-    """Seed, budget and method parameters of a search: the task file's, ``--seed`` and
-    ``--budget`` taking precedence."""
+    """Seed, budget and method parameters of a search: the task file's, ``--seed``,
+    ``--budget`` and ``--max-exhaustive`` taking precedence."""
     seed = getattr(args, "seed", None)
     budget = getattr(args, "budget", None)
+    params = dict(tf.method.params)
+    if getattr(args, "max_exhaustive", None) is not None:
+        params["max_exhaustive"] = args.max_exhaustive
     return {
         "seed": tf.method.seed if seed is None else seed,
         "budget": tf.method.budget if budget is None else budget,
-        "params": tf.method.params,
+        "params": params,
     }
 
 

@@ -53,7 +53,7 @@ class SearchMethod:
         ``rho``, ``xi``).
     """
 
-    name: str = "pacs"
+    name: str = "auto"
     seed: int = 0
     budget: int | None = None
     params: dict[str, float] = field(default_factory=dict)

@@ -19,7 +19,14 @@ from ...search.registry import METHODS
 from .errors import describe_value
 
 #: A method parameter as a task file spells it -> the search's keyword (``ants`` is PACS's n_a).
-PARAMETER_KEYS = {"max_iterations": "max_iterations", "ants": "n_ants", "q0": "q0", "rho": "rho", "xi": "xi"}
+PARAMETER_KEYS = {
+    "max_iterations": "max_iterations",
+    "ants": "n_ants",
+    "q0": "q0",
+    "rho": "rho",
+    "xi": "xi",
+    "max_exhaustive": "max_exhaustive",
+}
 
 
 def _numbers(n: int | tuple[int, ...], bound: Callable[[Any, str], float] = bounds.real) -> Any:
@@ -110,9 +117,10 @@ class CriterionSpec(_Strict):
 
 
 class MethodSpec(_Strict):
-    """``method:`` as a mapping: a search strategy, its seed and budget, and PACS's parameters."""
+    """``method:`` as a mapping: a search strategy, its seed and budget, PACS's parameters and
+    ``auto``'s ``max_exhaustive``."""
 
-    name: str = "pacs"
+    name: str = "auto"
     seed: Annotated[int, Field(ge=0, strict=True)] = 0
     budget: Count | None = None
     max_iterations: Count | None = None
@@ -120,6 +128,7 @@ class MethodSpec(_Strict):
     q0: Share | None = None
     rho: Share | None = None
     xi: Share | None = None
+    max_exhaustive: Annotated[int, Field(ge=0, strict=True)] | None = None
 
     @field_validator("name", mode="before")
     @classmethod
@@ -251,7 +260,7 @@ class TaskSpec(_Strict):
     criterion: str | CriterionSpec = "index-ed"
     human: Annotated[list[float], BeforeValidator(_human)] | None = None
     search: dict[str, Any]
-    method: str | MethodSpec = "pacs"
+    method: str | MethodSpec = "auto"
     cell: CellSpec | None = None
 
     @field_validator("robot", mode="before")

@@ -1,0 +1,251 @@
+"""``auto``: the exhaustive search when it is affordable, otherwise a portfolio with a check.
+
+1. The coarse lattice of coarse-to-fine is evaluated first (one base alone before it, so that
+   loading the compiled kernels is not timed). Its rate says how many bases this machine
+   evaluates in :data:`EXHAUSTIVE_SECONDS`; with no ``max_exhaustive`` given, that is the limit.
+2. A space within the limit is evaluated whole (the lattice is not evaluated twice): the exact
+   optimum and the cost map, certified :data:`~.result.EXACT`.
+3. Otherwise coarse-to-fine and differential evolution share the budget and the cache
+   (:func:`shares`), and a check evaluates every base within :func:`check_radius` grid steps of
+   the best one, moving on to any cheaper base it finds, until it finds none (certified) or the
+   budget is spent (:data:`~.result.NOT_CONFIRMED`). The certificate also says whether the two
+   searches, which start from nothing in common, ended at the same base.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import coarse_to_fine, de
+from .local import IntArray, Prober, Spent
+from .objective import CachedObjective, Objective
+from .result import (
+    EXACT,
+    NOT_CONFIRMED,
+    STOPPED_BY_CALLBACK,
+    Callback,
+    ParameterError,
+    SearchResult,
+    build_result,
+    call_back,
+)
+from .space import SWEEP_CHUNK, SearchSpace
+from .strategy import check_budget, make_rng
+
+#: The exhaustive search is chosen when this machine evaluates the whole space in about this
+#: long [s], at the rate measured on the coarse lattice.
+EXHAUSTIVE_SECONDS = 10.0
+
+#: Shares of the budget (coarse-to-fine, then differential evolution; the check gets the rest)
+#: by the number of free coordinates: on planes coarse-to-fine does better, in volumes DE (see
+#: the README's table from benchmarks/bench_search.py).
+SHARES = {2: (0.75, 0.15), 3: (0.35, 0.5)}
+
+
+def shares(space: SearchSpace) -> tuple[float, float]:
+    """The budget's shares for coarse-to-fine and DE on ``space`` (:data:`SHARES`)."""
+    free = sum(n > 1 for n in space.shape)
+    return SHARES[min(max(free, 2), 3)]
+
+
+def default_budget(space: SearchSpace) -> int:
+    """Distinct evaluations of ``auto`` given no budget: 500 on a space with at most two free
+    coordinates, 2,000 on more."""
+    free = sum(n > 1 for n in space.shape)
+    return 500 if free <= 2 else 2000
+
+
+def check_radius(space: SearchSpace) -> int:
+    """Chebyshev radius [grid steps] of the local-optimality check: 2 with at most three free
+    coordinates (124 neighbours in 3-D), 1 with four."""
+    free = sum(n > 1 for n in space.shape)
+    return 2 if free <= 3 else 1
+
+
+def run(
+    objective: Objective,
+    space: SearchSpace,
+    *,
+    budget: int | None = None,
+    seed: int | None = 0,
+    callback: Callback | None = None,
+    initial: ArrayLike | None = None,
+    max_exhaustive: int | None = None,
+    chunk: int = SWEEP_CHUNK,
+) -> SearchResult:
+    """The exhaustive search when affordable, otherwise coarse-to-fine and DE with a local check.
+
+    Parameters
+    ----------
+    objective : callable
+        ``objective(bases (N, d)) -> costs (N,)``.
+    space : SearchSpace
+    budget : int, optional
+        Distinct evaluations when the space is not searched exhaustively (default
+        :func:`default_budget`).
+    seed : int, optional
+        Seeds ``np.random.default_rng``; DE gets a seed drawn from it.
+    callback : callable, optional
+        Called after every batch of evaluations; True or StopIteration stops.
+    initial : array_like, shape (d,), optional
+        DE's first population includes it.
+    max_exhaustive : int, optional
+        Evaluate the whole space when it has at most this many bases; by default what this
+        machine evaluates in :data:`EXHAUSTIVE_SECONDS` at the rate measured on the lattice.
+        0 never does.
+    chunk : int
+        Bases per objective call of the exhaustive pass.
+
+    Returns
+    -------
+    SearchResult
+        ``certificate`` says how the optimum is known. ``info`` holds ``path`` ("exhaustive" or
+        "portfolio"), ``max_exhaustive`` and ``why`` (what was chosen and why), the measured
+        ``rate_bases_per_s`` (None when ``max_exhaustive`` was given), and for the portfolio
+        each search's best cost and base (``coarse_to_fine``, ``de``). The exhaustive path
+        returns the ``cost_map``.
+    """
+    t0 = time.perf_counter()
+    if max_exhaustive is not None and (int(max_exhaustive) != max_exhaustive or max_exhaustive < 0):
+        raise ParameterError(
+            "max_exhaustive", f"max_exhaustive must be an integer >= 0, got {max_exhaustive}"
+        )
+    budget = check_budget(budget, default_budget(space))
+    rng = make_rng(seed)
+    cache = CachedObjective(objective, space, budget)
+    info: dict[str, Any] = {}
+    certificate = NOT_CONFIRMED
+
+    def current(message: str, success: bool | None = None) -> SearchResult:
+        whole = info.get("path") == "exhaustive"
+        return build_result(
+            space,
+            cache.best_cost,
+            cache.best_flat,
+            method="auto",
+            seed=seed,
+            started_s=t0,
+            history=probe.history,
+            trace=np.zeros((0, space.dims)) if whole else space.bases(cache.evaluated_indices()),
+            evaluations=cache.evaluations,
+            objective_calls=cache.calls,
+            message=message,
+            success=success,
+            info=dict(info),
+            certificate=certificate,
+            cost_map=cache.cost_map().reshape(space.shape) if whole else None,
+        )
+
+    probe = Prober(cache, lambda: call_back(callback, lambda: current("running", False)))
+    try:
+        first = coarse_to_fine.first_lattice(probe, rng)
+        limit, rate = max_exhaustive, None
+        if limit is None:
+            rate = first.rate_bases_per_s
+            limit = int(rate * EXHAUSTIVE_SECONDS)
+        info.update(max_exhaustive=limit, rate_bases_per_s=rate)
+        info["path"] = "exhaustive" if space.size <= limit else "portfolio"
+        info["why"] = _why(space.size, limit, rate)
+        if info["path"] == "exhaustive":
+            cache.set_budget(None)
+            for indices in space.all_indices(chunk):
+                probe.costs(indices)
+        else:
+            certificate = _portfolio(probe, rng, first, initial, info)
+    except Spent as end:
+        if end.stopped and not (cache.exhausted or cache.complete):
+            return current(STOPPED_BY_CALLBACK, False)
+    if cache.complete:
+        certificate = EXACT
+        return current(f"every base of the space ({space.size}) evaluated")
+    return current(f"{cache.evaluations} distinct evaluations")
+
+
+def _why(size: int, limit: int, rate: float | None) -> str:
+    """One sentence: which path was chosen for a space of ``size`` bases, and why."""
+    if rate is None:
+        bound = f"--max-exhaustive {limit}"
+    else:
+        bound = (
+            f"the {limit:,} this machine evaluates in {EXHAUSTIVE_SECONDS:g} s "
+            f"({rate:,.0f} bases/s, measured on the first lattice)"
+        )
+    if size <= limit:
+        return f"exhaustive: the space's {size:,} bases are within {bound}"
+    return f"coarse-to-fine, DE and a local check: the space's {size:,} bases are more than {bound}"
+
+
+def _portfolio(
+    probe: Prober,
+    rng: np.random.Generator,
+    first: coarse_to_fine.Lattice,
+    initial: ArrayLike | None,
+    info: dict[str, Any],
+) -> str:
+    """Coarse-to-fine, DE, then the local check, through one cache; returns the certificate."""
+    cache, space = probe.cache, probe.space
+    assert cache.budget is not None
+    radius = check_radius(space)
+    reserve = len(probe.around(space.centre_indices(), _box(probe, radius)))
+    c2f_share, de_share = shares(space)
+    probe.limit = int(np.ceil(c2f_share * cache.budget))
+    c2f: dict[str, Any] = {}
+    try:
+        coarse_to_fine.search(probe, rng, c2f, first=first)
+    except Spent as end:
+        if end.stopped or cache.exhausted or cache.complete:
+            raise
+    probe.limit = None
+    info["coarse_to_fine"] = _best_record(space, cache.best_cost, cache.best_flat)
+    de_budget = min(int(de_share * cache.budget), cache.budget - cache.evaluations - reserve)
+    if de_budget > 0:
+        found = de.run(
+            lambda bases: probe.costs(space.nearest_indices(bases)),
+            space,
+            budget=de_budget,
+            seed=int(rng.integers(2**63)),
+            initial=initial,
+        )
+        info["de"] = _best_record(
+            space, found.best_cost, int(space.ravel(found.best_indices)) if found.feasible else -1
+        )
+    return _check(probe, radius, info)
+
+
+def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:
+    """Evaluate every base within ``radius`` of the best, moving to a cheaper one while there is
+    one; the certificate once there is none (:class:`Spent` when the budget ends first)."""
+    cache, space = probe.cache, probe.space
+    if cache.best_flat < 0:
+        return NOT_CONFIRMED
+    box = _box(probe, radius)
+    while True:
+        best = space.unravel(np.int64(cache.best_flat))
+        before = cache.best_cost
+        probe.costs(probe.around(best, box))
+        if cache.best_cost >= before:
+            break
+    text = f"local optimum within {radius} grid step{'s' if radius > 1 else ''}"
+    if "de" not in info:
+        return f"{text}; only coarse-to-fine ran (no budget was left for DE)"
+    if info["coarse_to_fine"]["flat"] == info["de"]["flat"] == cache.best_flat:
+        return f"{text}; two independent searches agree"
+    return f"{text}; the two searches ended at different bases"
+
+
+def _box(probe: Prober, radius: int) -> IntArray:
+    """Offsets of every base within Chebyshev ``radius`` (yaw: one value either way)."""
+    return np.concatenate([probe.offsets(r, ring=True) for r in range(1, radius + 1)])
+
+
+def _best_record(space: SearchSpace, cost: float, flat: int) -> dict[str, Any]:
+    found = flat >= 0 and np.isfinite(cost)
+    return {
+        "cost": float(cost) if found else float("inf"),
+        "flat": int(flat) if found else -1,
+        "base": space.bases(space.unravel(np.int64(flat))).tolist() if found else None,
+    }

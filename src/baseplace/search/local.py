@@ -1,0 +1,233 @@
+"""Local search on the grid: neighbourhoods of a base, a budget-aware prober and the three moves
+that coarse-to-fine and ``auto`` make from a start (pattern search, ring polish, valley step).
+
+Every neighbourhood is in grid indices. Position axes step by ``h``; the yaw axis, whose few
+values are far apart, steps by one value at most. Nothing here wraps yaw around: -180 deg and
++180 deg are two grid values, as the task file gives them.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .objective import CachedObjective
+from .space import SearchSpace
+
+IntArray = NDArray[np.intp]
+
+#: Largest Chebyshev radius of the ring polish [grid steps].
+RING_RADIUS = 3
+
+#: Steps [grid steps] at which the valley step probes along the valley's axis, both ways.
+VALLEY_STEPS = (2, 4, 8, 16, 32)
+
+
+class Spent(Exception):
+    """The run is over: its budget (or the phase's share) is spent, every base is evaluated,
+    or the callback asked to stop (``stopped``)."""
+
+    def __init__(self, stopped: bool = False) -> None:
+        super().__init__("stopped by the callback" if stopped else "budget spent")
+        self.stopped = stopped
+
+
+class Prober:
+    """Costs of grid points through a shared cache, one batch at a time; raises :class:`Spent`
+    after the batch that spends the budget (or ``limit``, a soft cap on the cache's distinct
+    evaluations for the current phase) or when ``report()`` returns True.
+
+    Parameters
+    ----------
+    cache : CachedObjective
+    report : callable
+        Called after every batch (the history is already appended); True stops the run.
+    """
+
+    def __init__(self, cache: CachedObjective, report: Callable[[], bool]):
+        self.cache = cache
+        self.space: SearchSpace = cache.space
+        self.report = report
+        self.history: list[float] = []
+        self.limit: int | None = None
+        pos = [i for i, n in enumerate(self.space.shape) if n > 1 and self.space.names[i] != "yaw"]
+        yaw = [i for i, n in enumerate(self.space.shape) if n > 1 and self.space.names[i] == "yaw"]
+        self.position_axes: list[int] = pos
+        self.yaw_axes: list[int] = yaw
+
+    @property
+    def free(self) -> list[int]:
+        return sorted(self.position_axes + self.yaw_axes)
+
+    def costs(self, indices: IntArray) -> NDArray[np.float64]:
+        """Costs (n,) of grid indices (n, d); ``inf`` beyond the budget."""
+        if len(indices) == 0:
+            return np.zeros(0)
+        costs = self.cache(indices)
+        self.history.append(self.cache.best_cost)
+        if self.report():
+            raise Spent(stopped=True)
+        over = self.limit is not None and self.cache.evaluations >= self.limit
+        if self.cache.exhausted or self.cache.complete or over:
+            raise Spent()
+        return costs
+
+    def offsets(self, radius: int, ring: bool) -> IntArray:
+        """Index offsets (m, d): every combination of ``-radius..radius`` (``ring``: Chebyshev
+        norm exactly ``radius``; otherwise only the values -radius, 0, radius: a pattern) on the
+        position axes and -1, 0, 1 on the yaw axis, without the zero offset."""
+        d = self.space.dims
+        steps = np.arange(-radius, radius + 1) if ring else np.array([-radius, 0, radius])
+        axes = [steps if i in self.position_axes else np.array([-1, 0, 1]) for i in self.free]
+        if not axes:
+            return np.zeros((0, d), dtype=np.intp)
+        grid = np.array(list(itertools.product(*axes)), dtype=np.intp).reshape(-1, len(axes))
+        if ring:
+            pos = [k for k, i in enumerate(self.free) if i in self.position_axes]
+            norm = np.abs(grid[:, pos]).max(axis=1) if pos else np.ones(len(grid), dtype=np.intp)
+            keep = norm == radius if radius > 1 else np.any(grid != 0, axis=1)
+            grid = grid[keep]
+        else:
+            grid = grid[np.any(grid != 0, axis=1)]
+        out = np.zeros((len(grid), d), dtype=np.intp)
+        out[:, self.free] = grid
+        return out
+
+    def around(self, centre: IntArray, offsets: IntArray) -> IntArray:
+        """The distinct grid points ``centre + offsets`` clipped onto the grid, without ``centre``,
+        in the order of ``offsets``."""
+        top = np.array(self.space.shape, dtype=np.intp) - 1
+        points: IntArray = np.clip(centre[None, :] + offsets, 0, top)
+        flat = self.space.ravel(points)
+        _, first = np.unique(flat, return_index=True)
+        keep = np.sort(first)
+        keep = keep[flat[keep] != self.space.ravel(centre)]
+        chosen: IntArray = points[keep]
+        return chosen
+
+
+def best_of(indices: IntArray, costs: NDArray[np.float64]) -> tuple[IntArray, float] | None:
+    """The cheapest finite point of a batch, first in order among equals; None when none is."""
+    if len(costs) == 0 or not np.isfinite(costs).any():
+        return None
+    k = int(np.argmin(costs))
+    return indices[k], float(costs[k])
+
+
+@dataclass
+class Walker:
+    """A pattern search under way: where it is, what that costs, its step [grid steps]."""
+
+    point: IntArray
+    cost: float
+    step: int
+
+
+def race(probe: Prober, walkers: list[Walker], keep: int = 2) -> list[Walker]:
+    """Advance the walkers side by side, one pattern step each per round (one batch of
+    evaluations), dropping the costlier half after every round until ``keep`` are left; returns
+    the survivors, then the dropped ones, each group cheapest first (stable). A walker whose
+    step has reached 0 has converged and stays where it is."""
+    active = list(walkers)
+    dropped: list[Walker] = []
+    while len(active) > keep and any(w.step > 0 for w in active):
+        moving = [w for w in active if w.step > 0]
+        batches = [probe.around(w.point, probe.offsets(w.step, ring=False)) for w in moving]
+        costs = probe.costs(np.concatenate(batches)) if batches else np.zeros(0)
+        start = 0
+        for walker, batch in zip(moving, batches, strict=True):
+            found = best_of(batch, costs[start : start + len(batch)])
+            start += len(batch)
+            if found is not None and found[1] < walker.cost:
+                walker.point, walker.cost = found
+            else:
+                walker.step //= 2
+        active.sort(key=lambda w: w.cost)
+        half = max(keep, -(-len(active) // 2))
+        dropped = active[half:] + dropped
+        active = active[:half]
+    return active + sorted(dropped, key=lambda w: w.cost)
+
+
+def pattern_search(probe: Prober, start: IntArray, cost: float, step: int) -> tuple[IntArray, float]:
+    """From ``start``, move to the cheapest of its pattern neighbours at ``+-step`` while one is
+    cheaper; then halve the step, down to 1."""
+    best, best_cost = start, cost
+    while step >= 1:
+        candidates = probe.around(best, probe.offsets(step, ring=False))
+        found = best_of(candidates, probe.costs(candidates))
+        if found is not None and found[1] < best_cost:
+            best, best_cost = found
+        else:
+            step //= 2
+    return best, best_cost
+
+
+def ring_polish(probe: Prober, start: IntArray, cost: float) -> tuple[IntArray, float]:
+    """Every base at Chebyshev distance 1, 2, ... :data:`RING_RADIUS`; on a cheaper one, move there
+    and start again from distance 1."""
+    best, best_cost = start, cost
+    radius = 1
+    while radius <= RING_RADIUS:
+        candidates = probe.around(best, probe.offsets(radius, ring=True))
+        found = best_of(candidates, probe.costs(candidates))
+        if found is not None and found[1] < best_cost:
+            best, best_cost = found
+            radius = 1
+        else:
+            radius += 1
+    return best, best_cost
+
+
+def valley_axis(probe: Prober, centre: IntArray, count: int = 8) -> NDArray[np.float64] | None:
+    """The principal axis (unit, in index steps over the position axes) of the cheapest ``count``
+    evaluated bases within :data:`RING_RADIUS` of ``centre``: the direction of a narrow valley
+    the cheap bases lie along. None when there are too few of them."""
+    pos = probe.position_axes
+    if len(pos) < 2:
+        return None
+    near = [probe.around(centre, probe.offsets(r, ring=True)) for r in range(1, RING_RADIUS + 1)]
+    points = np.concatenate([centre[None, :], *near])
+    points = points[[int(f) in probe.cache for f in probe.space.ravel(points)]]
+    costs = probe.cache(points) if len(points) else np.zeros(0)  # all known: no evaluation
+    points, costs = points[np.isfinite(costs)], costs[np.isfinite(costs)]
+    if len(points) < len(pos) + 1:
+        return None
+    cheapest = points[np.argsort(costs, kind="stable")[:count]][:, pos].astype(float)
+    centred = cheapest - cheapest.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    axis: NDArray[np.float64] = vt[0] / np.abs(vt[0]).max()
+    return axis  # the largest component one grid step
+
+
+def valley_step(probe: Prober, start: IntArray, cost: float) -> tuple[IntArray, float]:
+    """Probe along the valley axis at :data:`VALLEY_STEPS` both ways; the cheapest probe if it is
+    cheaper than ``start``, else ``start``."""
+    axis = valley_axis(probe, start)
+    if axis is None:
+        return start, cost
+    steps = np.array([s * sign for s in VALLEY_STEPS for sign in (1, -1)], dtype=float)
+    offsets = np.zeros((len(steps), probe.space.dims), dtype=np.intp)
+    offsets[:, probe.position_axes] = np.rint(steps[:, None] * axis[None, :]).astype(np.intp)
+    candidates = probe.around(start, offsets)
+    found = best_of(candidates, probe.costs(candidates))
+    if found is not None and found[1] < cost:
+        return found
+    return start, cost
+
+
+def descend(probe: Prober, start: IntArray, cost: float, step: int) -> tuple[IntArray, float]:
+    """Pattern search from ``step``, ring polish, then valley steps (each followed by a pattern
+    search from step 1 and a ring polish) until the valley step finds nothing cheaper."""
+    best, best_cost = pattern_search(probe, start, cost, step)
+    best, best_cost = ring_polish(probe, best, best_cost)
+    while True:
+        moved, moved_cost = valley_step(probe, best, best_cost)
+        if moved_cost >= best_cost:
+            return best, best_cost
+        best, best_cost = pattern_search(probe, moved, moved_cost, 1)
+        best, best_cost = ring_polish(probe, best, best_cost)

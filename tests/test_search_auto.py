@@ -1,0 +1,189 @@
+"""coarse-to-fine and auto against the exhaustive optimum, and auto's certificates checked on the
+exhaustive cost map (the claim "local optimum within r grid steps" must be true)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import MINIMAL_TASK
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from search_helpers import quadratic, small_space
+
+from baseplace.search import SearchSpace, run_search
+from baseplace.search.auto import check_radius, default_budget
+from baseplace.search.result import EXACT, NOT_CONFIRMED
+
+
+def valley(bases: np.ndarray) -> np.ndarray:
+    """A narrow valley along the diagonal x = y (what the placement optima look like), its
+    minimum 2.0 at the grid point (0.36, 0.36, ...), with a shallower basin far off it and an
+    infeasible corner."""
+    b = np.asarray(bases, dtype=float)
+    along, across = (b[:, 0] + b[:, 1]) / np.sqrt(2), (b[:, 0] - b[:, 1]) / np.sqrt(2)
+    cost = 2.0 + 0.5 * (along - 0.36 * np.sqrt(2)) ** 2 + 400.0 * across**2
+    cost = np.minimum(cost, 2.3 + 3.0 * np.sum((b[:, :2] - [-0.7, 0.6]) ** 2, axis=1))
+    if b.shape[1] > 2:
+        cost = cost + 0.8 * (b[:, 2] - 0.1) ** 2
+    cost[(b[:, 0] > 0.8) & (b[:, 1] < -0.8)] = np.inf
+    return cost
+
+
+def plane_space() -> SearchSpace:
+    """101 x 101 bases at z = 0."""
+    return SearchSpace.from_ranges({"x": "-1:0.02:1", "y": "-1:0.02:1", "z": 0.0})
+
+
+def exhaustive(objective, space: SearchSpace):
+    return run_search("grid", objective, space, max_points=space.size)
+
+
+def neighbourhood_is_no_better(cost_map: np.ndarray, best: np.ndarray, radius: int) -> bool:
+    """Every base within Chebyshev ``radius`` of ``best`` costs at least what it does."""
+    box = tuple(slice(max(i - radius, 0), i + radius + 1) for i in best)
+    return bool(np.nanmin(cost_map[box]) >= cost_map[tuple(best)])
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_coarse_to_fine_finds_the_optimum_of_a_diagonal_valley(seed: int) -> None:
+    space = plane_space()
+    truth = exhaustive(valley, space)
+    found = run_search("coarse-to-fine", valley, space, budget=500, seed=seed)
+    assert found.evaluations <= 500
+    assert found.best_cost == truth.best_cost
+    np.testing.assert_array_equal(found.best_indices, truth.best_indices)
+
+
+@pytest.mark.parametrize("method", ["coarse-to-fine", "auto"])
+def test_same_seed_same_result_bit_for_bit(method: str) -> None:
+    space = small_space()
+    runs = [
+        run_search(method, quadratic, space, budget=300, seed=11, max_exhaustive=0)
+        if method == "auto"
+        else run_search(method, quadratic, space, budget=300, seed=11)
+        for _ in range(2)
+    ]
+    a, b = runs
+    assert a.best_cost == b.best_cost and a.certificate == b.certificate
+    np.testing.assert_array_equal(a.trace, b.trace)  # every base, in the same order
+    np.testing.assert_array_equal(a.history, b.history)
+    other = run_search(
+        method, quadratic, space, budget=300, seed=12, **({"max_exhaustive": 0} if method == "auto" else {})
+    )
+    assert not np.array_equal(other.trace, a.trace)  # the seed does choose something
+
+
+def test_auto_searches_a_small_space_whole_and_says_so() -> None:
+    space = plane_space()
+    truth = exhaustive(valley, space)
+    found = run_search("auto", valley, space, seed=0)  # a fast objective: the rate covers 10,201
+    assert found.certificate == EXACT and found.evaluations == space.size
+    assert found.info["path"] == "exhaustive" and found.info["why"].startswith("exhaustive: ")
+    assert found.info["rate_bases_per_s"] > 0
+    np.testing.assert_array_equal(found.cost_map, truth.cost_map)
+    assert found.best_cost == truth.best_cost
+
+
+def test_auto_given_a_limit_below_the_space_runs_the_portfolio() -> None:
+    space = plane_space()
+    truth = exhaustive(valley, space)
+    found = run_search("auto", valley, space, seed=0, max_exhaustive=space.size - 1)
+    assert found.info["path"] == "portfolio" and found.info["rate_bases_per_s"] is None
+    assert found.info["why"].endswith("more than --max-exhaustive 10200")
+    assert found.evaluations <= default_budget(space) == 500
+    assert found.best_cost == truth.best_cost
+    assert found.certificate.startswith("local optimum within 2 grid steps")
+    assert {"coarse_to_fine", "de"} <= set(found.info)
+
+
+def test_a_budget_too_small_for_the_check_is_not_confirmed() -> None:
+    found = run_search("auto", valley, plane_space(), budget=40, seed=0, max_exhaustive=0)
+    assert found.evaluations <= 40 and found.certificate == NOT_CONFIRMED
+
+
+def test_auto_on_the_paper_arm_reaches_the_exhaustive_optimum(tmp_path: Path) -> None:
+    """A real task (Example 3, 40,401 bases): with the exhaustive path off, each seed's answer is
+    the exhaustive optimum, and its certificate holds on the exhaustive cost map."""
+    from baseplace.evaluate import make_objective
+    from baseplace.io.taskfile import load_task_file
+
+    (tmp_path / "ex3.yaml").write_text(MINIMAL_TASK)
+    problem = load_task_file(tmp_path / "ex3.yaml").problem
+    objective = make_objective(problem.robot, problem.task, problem.criterion)
+    truth = exhaustive(objective, problem.space)
+    for seed in range(3):
+        found = run_search("auto", objective, problem.space, seed=seed, max_exhaustive=0)
+        assert found.evaluations <= 500
+        assert found.best_cost == truth.best_cost
+        assert found.certificate.startswith("local optimum within 2 grid steps")
+        assert neighbourhood_is_no_better(truth.cost_map, found.best_indices, 2)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    centre=st.tuples(st.floats(-0.9, 0.9), st.floats(-0.9, 0.9), st.floats(0.0, 0.5)),
+    tilt=st.floats(-3.0, 3.0),
+    seed=st.integers(0, 2**31),
+    budget=st.integers(30, 400),
+)
+def test_a_certificate_is_true_on_the_exhaustive_map(centre, tilt, seed, budget) -> None:
+    """Whatever the landscape and budget: at most ``budget`` evaluations, and when auto certifies
+    a local optimum, nothing within the radius on the exhaustive map is cheaper."""
+    space = small_space()
+
+    def landscape(bases: np.ndarray) -> np.ndarray:
+        b = np.asarray(bases, dtype=float)
+        cost = (
+            1.0 + np.sum((b - centre) ** 2, axis=1) + tilt * 0.1 * np.sin(7 * b[:, 0]) * np.cos(5 * b[:, 1])
+        )
+        cost[b[:, 0] + b[:, 1] > 1.5] = np.inf
+        return cost
+
+    truth = exhaustive(landscape, space)
+    found = run_search("auto", landscape, space, budget=budget, seed=seed, max_exhaustive=0)
+    assert found.evaluations <= budget
+    assert found.best_cost >= truth.best_cost
+    if found.certificate.startswith("local optimum"):
+        assert neighbourhood_is_no_better(truth.cost_map, found.best_indices, check_radius(space))
+    if "agree" in found.certificate:
+        assert found.info["coarse_to_fine"]["cost"] == found.info["de"]["cost"] == found.best_cost
+
+
+@pytest.mark.parametrize("method", ["coarse-to-fine", "auto"])
+def test_a_callback_stops_the_run(method: str) -> None:
+    seen: list[object] = []
+
+    def stop_at_the_third(intermediate: object) -> bool:
+        seen.append(intermediate)
+        return len(seen) >= 3
+
+    extra = {"max_exhaustive": 0} if method == "auto" else {}
+    found = run_search(method, valley, plane_space(), budget=500, seed=0, callback=stop_at_the_third, **extra)
+    assert not found.success and "callback" in found.message and len(seen) == 3
+
+
+def test_max_exhaustive_from_the_task_file_and_the_command_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    from helpers import COARSE_TASK
+
+    from baseplace.cli import main
+
+    task = tmp_path / "coarse.yaml"
+    task.write_text(COARSE_TASK + "method: {name: auto, max_exhaustive: 0, budget: 60}\n")
+    assert main(["solve", str(task), "--json", "--quiet"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["evaluations"] <= 60 and doc["why"].endswith("more than --max-exhaustive 0")
+    assert main(["solve", str(task), "--json", "--quiet", "--max-exhaustive", "441"]) == 0
+    doc = json.loads(capsys.readouterr().out)  # the command line wins
+    assert doc["certificate"] == EXACT and doc["evaluations"] == 441
+    assert main(["solve", str(task), "--max-exhaustive", "-1"]) == 2
+    assert "expected a number of bases >= 0" in capsys.readouterr().err
+    task.write_text(COARSE_TASK + "method: {name: pacs, max_exhaustive: 10}\n")
+    assert main(["solve", str(task)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "max_exhaustive apply to auto only, not to pacs" in err and len(err.splitlines()) == 1
