@@ -50,6 +50,8 @@
 #   ((0.42, 0, 0.5): 155.94 J, back-up-flip), with the infeasible shoulder_pan strip between them.
 #   The cell changes neither: no link comes within 1 cm of the conveyor or the pallet from any base
 #   the pedestal can stand on.
+# - solve (method auto, this file's): the whole space, as this machine evaluates its 3,444 bases
+#   in well under 10 s: the exhaustive optimum above, certified exact, in 1.0-1.3 s [2.8-3.0 s].
 # - PACS (default parameters): (0.42, 0, 0.5), yaw 90, E = 155.94 J (10.9% less; 0.009% above the
 #   optimum, in the other valley) after 215 distinct evaluations, 0.45-0.94 s [1.6-2.2 s].
 # - PACS-T trades energy for shoulder torque: gamma = 1 (compare) finds (-0.06, -0.10, 0.5),

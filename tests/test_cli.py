@@ -245,6 +245,8 @@ def test_demo_runs_from_the_package(tmp_path: Path) -> None:
     proc = cli("demo", "--out", str(tmp_path / "demo"), "--quiet", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "Optimum, index-ed" in proc.stdout and "PACS-T, gamma=4" in proc.stdout
+    assert "Auto (index-ed)" in proc.stdout
+    assert proc.stderr == ""  # no warning (auto's history starts at inf: the figure copes)
     assert (tmp_path / "demo" / "surface_index-ed.png").exists()
 
 

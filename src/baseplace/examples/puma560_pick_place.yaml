@@ -30,19 +30,22 @@
 # the times are the search itself, the command's wall time with start-up and figures in brackets):
 # - Human base: E = 87.02 J per cycle, feasible (front-up-flip), joint 2 peak 77.0 N m; joint 6
 #   must unwind 360 deg on the return so that the cycle can repeat (its range is +-266 deg).
-# - Exhaustive optimum (solve --method grid: 7,380 bases in 16-29 s [21-38 s]): (-0.08, 0.02, 0),
-#   yaw 45, E = 80.41 J, 7.6% less than the human base (back-up-noflip): a little further back,
+# - Exhaustive optimum (solve --method grid: 7,380 bases in 1.6-1.8 s [3.0-3.3 s]): (-0.08, 0.02, 0),
+#   yaw -90, E = 80.41 J, 7.6% less than the human base (back-up-noflip): a little further back,
 #   the arm swings less. Yaws -90, 45 and 90 deg tie (80.41 J); at yaw -45 and 0 the best is
 #   83.61 J at (-0.08, 0, 0) (front-up-flip). Joint 2 peaks at 79.3 N m there.
+# - solve (method auto, this file's): the whole space, as this machine evaluates its 7,380 bases
+#   in well under 10 s: the exhaustive optimum above, certified exact, in 1.7-1.8 s [3.4-3.7 s].
 # - PACS (default parameters): (-0.08, 0.02, 0), yaw -90, E = 80.41 J: the optimum (one of the
-#   tied yaws), after 236 distinct evaluations, 7-8 s [13-19 s].
+#   tied yaws), after 219 distinct evaluations, 0.36 s [1.9 s].
 # - PACS-T, gamma = 1 (compare): (0.02, 0.06, 0), yaw -90, E = 83.17 J with 74.0 N m on joint 2.
 # - Feasible: only 1,417 bases (19.2%: a diamond around the human base, see `baseplace map`).
 #   Out of reach (no configuration reaches every point of the cycle): 4,110 (55.7%). A joint range
 #   rules out the other 1,853 (25.1%), all in front of x = 0.04: joint 4 at 1,605 (with the gripper
 #   vertical, joint 4 sits at 0 or +-180 deg and +-180 is outside its -110..170) and joint 1 (+-160)
 #   at 248, all at yaw -90. Feasibility depends on the yaw at 44 of the 1,476 (x, y) cells.
-# - Wall times: evaluate 2 s, solve grid 21-38 s, solve pacs 13-19 s, compare 46-67 s, map 28-30 s.
+# - Wall times: evaluate 1.6 s, solve (auto) 3.4-3.7 s, solve grid 3.0-3.3 s, solve pacs 1.9 s,
+#   compare 8.8 s, map 5.8 s.
 #
 # Commands: baseplace evaluate examples/puma560_pick_place.yaml --base 0 0 0 0
 #           baseplace solve | compare | map examples/puma560_pick_place.yaml [--method grid]

@@ -51,6 +51,8 @@
 # - Without the cell (cell: removed) the optimum was (0.32, 0.04, 0.5), 249.58 J, with the elbow
 #   under the table top: "upper_arm_link hits table in move 1 at t = 0.00 s" now, and the best
 #   configuration left there costs 551.74 J.
+# - solve (method auto, this file's): the whole space, as this machine evaluates its 2,052 bases
+#   in well under 10 s: the exhaustive optimum above, certified exact, in 0.9 s [2.6 s].
 # - PACS (default parameters): (0.20, 0.20, 0.5), yaw 90, E = 399.65 J (22.4% less than the human
 #   base, but 32.6% above the optimum: it stays elbow-up) after 170 distinct evaluations,
 #   0.71-0.74 s [2.4-2.7 s].

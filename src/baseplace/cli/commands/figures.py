@@ -46,11 +46,11 @@ def compare_figures(tf: TaskFile, comparison: study.Comparison, out: Path) -> li
     written += plots.save(
         plots.plot_convergence(
             [
-                (r.label, r.result.history / r.result.history[0])
+                (r.label, r.result.history / first)
                 for r in comparison.runs
-                if len(r.result.history)
+                if (first := _first_finite(r.result.history)) is not None
             ],
-            ylabel="best-so-far cost / cost after the first iteration",
+            ylabel="best-so-far cost / first feasible best-so-far cost",
             title=f"{tf.name}: convergence of each search",
         ),
         out,
@@ -99,6 +99,12 @@ def _search_progress_figure(
         title=title,
     )
     return plots.save(figure, out, "convergence")
+
+
+def _first_finite(history: np.ndarray) -> float | None:
+    """The first feasible best-so-far cost of a search (before it, nothing feasible was found)."""
+    finite = history[np.isfinite(history)]
+    return float(finite[0]) if len(finite) and finite[0] != 0 else None
 
 
 def _initial_cost(result: SearchResult) -> float | None:
