@@ -15,6 +15,8 @@ Tasks (choices ours, not the paper's):
   (0.15 m to 1.95 m of the shoulder) from at least 70% of the grid x, y in -1:0.01:1, z = 0.
 - 2-D, UR5e: 4 seeded random tasks of 2 or 3 tool poses pointing down, 0.3 m to 0.7 m from the
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
+- The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
+  place: x, y and yaw, with their cells), from their task files.
 - 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 4 seeded random tasks
   over x, y in -1:0.02:1, z in -0.5:0.01:0.5.
 
@@ -29,11 +31,13 @@ import argparse
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from baseplace import Criterion, Move, Task, load_robot
 from baseplace.evaluate import make_objective
+from baseplace.io.taskfile import load_task_file
 from baseplace.search import SearchSpace, run_search
 
 #: label -> (method, extra parameters). "pacs" is the paper's PACS (MaxIt = budget // n_a, so
@@ -62,6 +66,17 @@ class Case:
     criterion: str = "index-ed"
     gamma: float = 1.0
     robot: str = "paper-arm"
+    file: str = ""  # a shipped task file instead of the fields above
+
+    def problem(self) -> tuple[object, SearchSpace, np.ndarray]:
+        """The objective, the space and the human base."""
+        if self.file:
+            problem = load_task_file(EXAMPLES_DIR / self.file).problem
+            objective = make_objective(problem.robot, problem.task, problem.criterion)
+            return objective, problem.space, problem.human_base()
+        robot = load_robot(self.robot)
+        objective = make_objective(robot, self.task(), Criterion(self.criterion, gamma=self.gamma))
+        return objective, self.space(), np.array(self.initial)
 
     def task(self) -> Task:
         targets = [np.array(p) for p in self.points]
@@ -103,6 +118,11 @@ EXAMPLES = (
         (0.0, 0.0, 0.0),
     ),
     Case("ex5", "2-D paper arm", ((0.5, -1.0, 1.0), (-0.5, 1.0, 1.0)), UNIT, (-0.5, -0.5, 0.0)),
+)
+EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "examples"
+INDUSTRIAL = tuple(
+    Case(name.split("_")[0], "industrial examples", (), (), (0.0, 0.0, 0.0), file=f"{name}.yaml")
+    for name in ("ur5e_palletizing", "ur10e_machine_tending", "puma560_pick_place")
 )
 EXAMPLE_1 = Case(
     "ex1",
@@ -170,9 +190,7 @@ def lookup_objective(cost_map: np.ndarray, space: SearchSpace):
 
 
 def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = False) -> dict:
-    robot = load_robot(case.robot)
-    objective = make_objective(robot, case.task(), Criterion(case.criterion, gamma=case.gamma))
-    space = case.space()
+    objective, space, initial = case.problem()
     exhaustive = run_search("grid", objective, space, budget=None, max_points=space.size)
     assert exhaustive.cost_map is not None
     opt = exhaustive.best_cost
@@ -182,7 +200,7 @@ def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = Fa
     # as signed energies can cancel (Example 5, c03): then relative to that 1%, so that a base of
     # 0.05 J beside an optimum of 0.02 J does not count as 150% off.
     scale = max(opt, 0.01 * median)
-    human = float(objective(space.bases(space.nearest_indices(np.array(case.initial)))[None])[0])
+    human = float(objective(space.bases(space.nearest_indices(initial))[None])[0])
     search_objective = lookup_objective(exhaustive.cost_map, space) if lookup else objective
     runs: dict[tuple[str, int], list[tuple[float, int, float, str]]] = {}
     for budget in budgets:
@@ -194,7 +212,7 @@ def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = Fa
                     space,
                     budget=budget,
                     seed=seed,
-                    initial=np.array(case.initial),
+                    initial=initial,
                     **params,
                 )
                 gap = 100.0 * (r.best_cost - opt) / scale if np.isfinite(r.best_cost) else np.inf
@@ -222,8 +240,9 @@ def print_tasks(results: list[dict]) -> None:
         hum = res["human"]
         hgap = 100 * (hum - res["optimum"]) / res["scale"] if np.isfinite(hum) else np.inf
         base = np.array2string(res["optimum_base"], precision=2, separator=", ")
+        robot = c.file.split("_")[0] if c.file else c.robot
         print(
-            f"{c.name:12s} {c.robot:9s} {res['grid_points']:9d} {100 * res['feasible']:7.1f}% "
+            f"{c.name:12s} {robot:9s} {res['grid_points']:9d} {100 * res['feasible']:7.1f}% "
             f"{res['grid_s']:7.2f} {res['optimum']:10.3f} {base:>24s} {hgap:8.1f}%"
             + (
                 "  (gaps relative to 1% of the median feasible cost)"
@@ -298,6 +317,7 @@ def main(argv: list[str] | None = None) -> int:
     cases = [c for c in EXAMPLES if not (args.quick and c.name in ("ex3 pacs-t", "ex4"))]
     cases += random_cases(n_random, UNIT, "2-D paper arm", "r", 2024)
     cases += ur_cases(1 if args.quick else 4)
+    cases += [] if args.quick else list(INDUSTRIAL)
     if not (args.no_3d or args.quick):
         cases += [EXAMPLE_1, *random_cases(4, CUBE, "3-D paper arm", "c", 99)]
     t0 = time.perf_counter()

@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -190,18 +191,13 @@ def _portfolio(
     cache, space = probe.cache, probe.space
     assert cache.budget is not None
     radius = check_radius(space)
-    reserve = len(probe.around(space.centre_indices(), _box(probe, radius)))
+    total = cache.budget
+    # what a check costs, but never more than a fifth of a small budget
+    reserve = min(len(probe.around(space.centre_indices(), _box(probe, radius))), total // 5)
     c2f_share, de_share = shares(space)
-    probe.limit = int(np.ceil(c2f_share * cache.budget))
-    c2f: dict[str, Any] = {}
-    try:
-        coarse_to_fine.search(probe, rng, c2f, first=first)
-    except Spent as end:
-        if end.stopped or cache.exhausted or cache.complete:
-            raise
-    probe.limit = None
+    _phase(probe, int(np.ceil(c2f_share * total)), lambda: coarse_to_fine.search(probe, rng, {}, first=first))
     info["coarse_to_fine"] = _best_record(space, cache.best_cost, cache.best_flat)
-    de_budget = min(int(de_share * cache.budget), cache.budget - cache.evaluations - reserve)
+    de_budget = min(int(de_share * total), total - cache.evaluations - reserve)
     if de_budget > 0:
         found = de.run(
             lambda bases: probe.costs(space.nearest_indices(bases)),
@@ -210,10 +206,35 @@ def _portfolio(
             seed=int(rng.integers(2**63)),
             initial=initial,
         )
-        info["de"] = _best_record(
-            space, found.best_cost, int(space.ravel(found.best_indices)) if found.feasible else -1
-        )
-    return _check(probe, radius, info)
+        flat = int(space.ravel(found.best_indices)) if found.feasible else -1
+        info["de"] = _best_record(space, found.best_cost, flat)
+    certificate = _check(probe, radius, info)
+    # budget left after the check: more coarse-to-fine (new lattices and starts), keeping enough
+    # for a check of any cheaper base it finds (nothing, while nothing feasible is known)
+    while total - cache.evaluations > (2 * reserve if cache.best_flat >= 0 else 0):
+        before, spent = cache.best_cost, cache.evaluations
+        keep = reserve if cache.best_flat >= 0 else 0
+        _phase(probe, total - keep, lambda: coarse_to_fine.search(probe, rng, {}))
+        if cache.best_cost < before:
+            certificate = _check(probe, radius, info)  # Spent if the budget ends first
+        if cache.evaluations == spent:
+            break
+    return certificate
+
+
+def _phase(probe: Prober, end: int, search: Callable[[], None]) -> None:
+    """Run ``search`` with the cache's budget lowered to ``end`` distinct evaluations; a phase that
+    spends it ends quietly, the callback's stop and a complete space end the run."""
+    cache = probe.cache
+    total = cache.budget
+    cache.set_budget(min(end, total) if total is not None else end)
+    try:
+        search()
+    except Spent as stop:
+        if stop.stopped or cache.complete:
+            raise
+    finally:
+        cache.set_budget(total)
 
 
 def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:

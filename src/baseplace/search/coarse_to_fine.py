@@ -4,9 +4,11 @@
    with the smallest stride ``s`` that keeps it within ``lattice_share`` of the budget.
 2. Its feasible points by cost are the starts; a start within ``s`` grid steps (Chebyshev, on
    the position axes) of an earlier start is skipped, so that the starts cover distinct basins.
-3. From each start, :func:`~.local.descend`: a pattern search at ``+-h`` (``h`` from ``s // 2``
-   halving to 1), a ring polish, and valley steps along the principal axis of the cheapest nearby
-   bases (the optima of these tasks lie in narrow diagonal valleys, which axis moves miss).
+3. :data:`RACE` starts at a time are raced (:func:`~.local.race`: pattern steps at ``+-h``, ``h``
+   from ``s // 2`` halving to 1, the costlier half dropped after every round); the two left go on
+   with :func:`~.local.descend`: the pattern search to its end, a ring polish, and valley steps
+   along the principal axis of the cheapest nearby bases (the optima of these tasks lie in narrow
+   diagonal valleys, which axis moves miss). The dropped starts wait their turn again.
 4. With budget left after every start, a new lattice at half the stride and new offsets.
 
 Every random choice (the offsets) comes from the run's generator; the same seed gives the same
@@ -90,11 +92,11 @@ class Lattice:
 
 
 def first_lattice(probe: Prober, rng: np.random.Generator, lattice_share: float = LATTICE_SHARE) -> Lattice:
-    """Evaluate the first lattice for the budget left (``probe.limit`` or the cache's). Its first
+    """Evaluate the first lattice for the cache's budget left. Its first
     point goes alone and the rest in two halves; the rate is the faster half's, so that loading
     the compiled kernels (on the first calls of each kind) is not counted."""
     cache = probe.cache
-    left = cache.remaining if probe.limit is None else probe.limit - cache.evaluations
+    left = cache.remaining
     budget = probe.space.size if left is None else left
     stride = lattice_stride(probe.space, probe.position_axes, lattice_share * budget)
     points = lattice(probe.space, probe.position_axes, stride, rng)

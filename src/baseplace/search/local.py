@@ -38,8 +38,8 @@ class Spent(Exception):
 
 class Prober:
     """Costs of grid points through a shared cache, one batch at a time; raises :class:`Spent`
-    after the batch that spends the budget (or ``limit``, a soft cap on the cache's distinct
-    evaluations for the current phase) or when ``report()`` returns True.
+    after the batch that asks for more than the cache's budget (which a caller may lower for a
+    phase of its run), or when ``report()`` returns True.
 
     Parameters
     ----------
@@ -53,7 +53,6 @@ class Prober:
         self.space: SearchSpace = cache.space
         self.report = report
         self.history: list[float] = []
-        self.limit: int | None = None
         pos = [i for i, n in enumerate(self.space.shape) if n > 1 and self.space.names[i] != "yaw"]
         yaw = [i for i, n in enumerate(self.space.shape) if n > 1 and self.space.names[i] == "yaw"]
         self.position_axes: list[int] = pos
@@ -71,8 +70,7 @@ class Prober:
         self.history.append(self.cache.best_cost)
         if self.report():
             raise Spent(stopped=True)
-        over = self.limit is not None and self.cache.evaluations >= self.limit
-        if self.cache.exhausted or self.cache.complete or over:
+        if self.cache.exhausted or self.cache.complete:
             raise Spent()
         return costs
 
