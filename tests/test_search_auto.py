@@ -187,3 +187,10 @@ def test_max_exhaustive_from_the_task_file_and_the_command_line(
     assert main(["solve", str(task)]) == 2
     err = capsys.readouterr().err.strip()
     assert "max_exhaustive apply to auto only, not to pacs" in err and len(err.splitlines()) == 1
+
+
+@pytest.mark.parametrize("x", ["0", "0:0.5:0.5", "-1:0.5:1"])
+def test_a_tiny_space_is_searched_whole(x: str) -> None:
+    space = SearchSpace.from_ranges({"x": x, "y": 0.0, "z": 0.0})
+    found = run_search("auto", valley, space, seed=0)
+    assert found.certificate == EXACT and found.evaluations == space.size

@@ -147,7 +147,8 @@ def run(
         limit, rate = max_exhaustive, None
         if limit is None:
             rate = first.rate_bases_per_s
-            limit = int(rate * EXHAUSTIVE_SECONDS)
+            # a lattice too small to time is a space too small to search any other way
+            limit = int(rate * EXHAUSTIVE_SECONDS) if np.isfinite(rate) else space.size
         info.update(max_exhaustive=limit, rate_bases_per_s=rate)
         info["path"] = "exhaustive" if space.size <= limit else "portfolio"
         info["why"] = _why(space.size, limit, rate)

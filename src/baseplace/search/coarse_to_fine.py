@@ -83,7 +83,8 @@ def starts(
 @dataclass(frozen=True)
 class Lattice:
     """An evaluated lattice: its ``stride``, ``points`` (m, d) and ``costs`` (m,), and the rate
-    [bases/s] at which its points after the first were evaluated."""
+    [bases/s] of the faster of the two batches its points after the first went in (inf when it
+    was too small to time; NaN for a lattice that was not timed)."""
 
     stride: int
     points: IntArray
@@ -92,9 +93,9 @@ class Lattice:
 
 
 def first_lattice(probe: Prober, rng: np.random.Generator, lattice_share: float = LATTICE_SHARE) -> Lattice:
-    """Evaluate the first lattice for the cache's budget left. Its first
-    point goes alone and the rest in two halves; the rate is the faster half's, so that loading
-    the compiled kernels (on the first calls of each kind) is not counted."""
+    """Evaluate the first lattice for the cache's budget left. Its first point goes alone and
+    the rest in two halves; the rate is the faster half's, so that loading the compiled kernels
+    (on the first calls of each kind) is not counted."""
     cache = probe.cache
     left = cache.remaining
     budget = probe.space.size if left is None else left
