@@ -168,7 +168,9 @@ def test_read_ahead_from_a_resumed_step_reads_ahead_from_there(coarse: Path) -> 
 
 def test_unreachable_scheduler_is_a_one_line_error(coarse: Path) -> None:
     t0 = time.perf_counter()
-    command = ["solve", str(coarse), "--method", "grid", "--dask", UNREACHABLE]
+    # --quiet: a loaded machine can make the reachability check take over a second, and print
+    # its progress; the error itself must still be one line
+    command = ["solve", str(coarse), "--method", "grid", "--dask", UNREACHABLE, "--quiet"]
     done = subprocess.run(
         [sys.executable, "-m", "baseplace.cli", *command],
         capture_output=True,
