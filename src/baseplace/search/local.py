@@ -84,7 +84,7 @@ class Prober:
         if not axes:
             return np.zeros((0, d), dtype=np.intp)
         grid = np.array(list(itertools.product(*axes)), dtype=np.intp).reshape(-1, len(axes))
-        if ring:
+        if ring:  # radius 1 keeps yaw-only offsets too (position norm 0)
             pos = [k for k, i in enumerate(self.free) if i in self.position_axes]
             norm = np.abs(grid[:, pos]).max(axis=1) if pos else np.ones(len(grid), dtype=np.intp)
             keep = norm == radius if radius > 1 else np.any(grid != 0, axis=1)
@@ -127,9 +127,11 @@ class Walker:
 
 def race(probe: Prober, walkers: list[Walker], keep: int = 2) -> list[Walker]:
     """Advance the walkers side by side, one pattern step each per round (one batch of
-    evaluations), dropping the costlier half after every round until ``keep`` are left; returns
-    the survivors, then the dropped ones, each group cheapest first (stable). A walker whose
-    step has reached 0 has converged and stays where it is."""
+    evaluations): a walker moves to the cheapest of its neighbours at ``+-step`` if that is
+    cheaper, else halves its step; one whose step has reached 0 has converged and stays. After
+    every round the costlier half is dropped, until ``keep`` are left (``keep=0``: until every
+    walker left has converged). Returns the survivors, then the dropped ones, each group
+    cheapest first (stable)."""
     active = list(walkers)
     dropped: list[Walker] = []
     while len(active) > keep and any(w.step > 0 for w in active):
@@ -153,16 +155,9 @@ def race(probe: Prober, walkers: list[Walker], keep: int = 2) -> list[Walker]:
 
 def pattern_search(probe: Prober, start: IntArray, cost: float, step: int) -> tuple[IntArray, float]:
     """From ``start``, move to the cheapest of its pattern neighbours at ``+-step`` while one is
-    cheaper; then halve the step, down to 1."""
-    best, best_cost = start, cost
-    while step >= 1:
-        candidates = probe.around(best, probe.offsets(step, ring=False))
-        found = best_of(candidates, probe.costs(candidates))
-        if found is not None and found[1] < best_cost:
-            best, best_cost = found
-        else:
-            step //= 2
-    return best, best_cost
+    cheaper; then halve the step, down to 1 (a race of one walker)."""
+    (walker,) = race(probe, [Walker(start, cost, step)], keep=0)
+    return walker.point, walker.cost
 
 
 def ring_polish(probe: Prober, start: IntArray, cost: float) -> tuple[IntArray, float]:

@@ -5,13 +5,14 @@ new pairs evaluated in one batch."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..evaluate import configurations
+from ..evaluate import configurations, evaluate
 from ..model.task import Criterion
-from .fronts import evaluate_pairs
+from .fronts import OBJECTIVES
 from .problem import FloatArray, PlacementProblem, Progress
 
 #: Trials per generation.
@@ -74,3 +75,23 @@ def nsga2_front(
     pairs_out = np.array(list(known), dtype=np.intp).reshape(-1, space.dims + 1)
     values_out = np.array(list(known.values()), dtype=float).reshape(-1, len(names))
     return pairs_out, values_out, len(known)
+
+
+def evaluate_pairs(
+    problem: PlacementProblem, names: Sequence[str], criterion: Criterion, pairs: NDArray[np.intp]
+) -> FloatArray:
+    """Objectives (n, len(names)) of (grid indices..., configuration) pairs (n, d + 1); NaN where
+    the pair is infeasible."""
+    labels = configurations(problem.robot, problem.task)
+    out = np.full((len(pairs), len(names)), np.nan)
+    plain = criterion.with_kind("index-ed")
+    for c, label in enumerate(labels):
+        rows = np.flatnonzero(pairs[:, -1] == c)
+        if not len(rows):
+            continue
+        task = replace(problem.task, configuration=label)
+        ev = evaluate(problem.robot, task, problem.space.bases(pairs[rows, :-1]), plain)
+        for j, name in enumerate(names):
+            column = np.asarray(getattr(ev, OBJECTIVES[name][0]), dtype=float)
+            out[rows, j] = np.where(ev.feasible, column, np.nan)
+    return out

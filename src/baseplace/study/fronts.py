@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..evaluate import configurations, evaluate
+from ..evaluate import configurations
 from ..model.task import Criterion
 from .checks import DEFAULT_MAX_GRID
 from .cost_maps import cost_maps
@@ -193,23 +193,3 @@ def pareto_front(
         wall_s=time.perf_counter() - t0,
         method="nsga-ii",
     )
-
-
-def evaluate_pairs(
-    problem: PlacementProblem, names: Sequence[str], criterion: Criterion, pairs: NDArray[np.intp]
-) -> FloatArray:
-    """Objectives (n, len(names)) of (grid indices..., configuration) pairs (n, d + 1); NaN where
-    the pair is infeasible."""
-    labels = configurations(problem.robot, problem.task)
-    out = np.full((len(pairs), len(names)), np.nan)
-    plain = criterion.with_kind("index-ed")
-    for c, label in enumerate(labels):
-        rows = np.flatnonzero(pairs[:, -1] == c)
-        if not len(rows):
-            continue
-        task = replace(problem.task, configuration=label)
-        ev = evaluate(problem.robot, task, problem.space.bases(pairs[rows, :-1]), plain)
-        for j, name in enumerate(names):
-            column = np.asarray(getattr(ev, OBJECTIVES[name][0]), dtype=float)
-            out[rows, j] = np.where(ev.feasible, column, np.nan)
-    return out
