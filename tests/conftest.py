@@ -4,9 +4,21 @@ examples on CI (CI=true), so that a submission is judged on a reproducible run."
 from __future__ import annotations
 
 import os
+from typing import Any
 
 from hypothesis import settings
 
 settings.register_profile("ci", derandomize=True, print_blob=True)
 if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
     settings.load_profile("ci")
+
+
+def pytest_terminal_summary(terminalreporter: Any) -> None:
+    """What the tests measured on the way (the report's size and opening time), as figures to
+    read, never as assertions."""
+    from helpers import MEASURED
+
+    if MEASURED:
+        terminalreporter.write_sep("-", "measured (figures, not assertions)")
+        for line in MEASURED:
+            terminalreporter.write_line(line)

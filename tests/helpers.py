@@ -96,3 +96,7 @@ search:
 
 #: The same task on a 0.1 m grid (441 bases), for tests that run exhaustive searches.
 COARSE_TASK = MINIMAL_TASK.replace("0.01", "0.1")
+
+
+#: Figures a test measured (benchmarks, not assertions), printed at the end of the run by conftest.
+MEASURED: list[str] = []

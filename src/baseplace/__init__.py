@@ -16,7 +16,15 @@ if TYPE_CHECKING:
     from .model.registry import BUILTIN_ROBOTS, load_robot
     from .model.robot import IKResult, RobotModel
     from .model.task import Criterion, Move, Task
-    from .study import PlacementProblem, compare, cost_maps, pareto_front, run_method  # type: ignore[no-redef]
+    from .report import write_report
+    from .study import (  # type: ignore[no-redef]
+        PlacementProblem,
+        build_report,
+        compare,
+        cost_maps,
+        pareto_front,
+        run_method,
+    )
 
 #: Each public name -> the module that defines it.
 _HOMES = {
@@ -34,6 +42,8 @@ _HOMES = {
     "cost_maps": ".study",
     "pareto_front": ".study",
     "run_method": ".study",
+    "build_report": ".study",
+    "write_report": ".report",
 }
 
 __all__ = [
@@ -46,11 +56,13 @@ __all__ = [
     "RobotModel",
     "Solid",
     "Task",
+    "build_report",
     "compare",
     "cost_maps",
     "pareto_front",
     "load_robot",
     "run_method",
+    "write_report",
 ]
 
 

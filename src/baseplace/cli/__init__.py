@@ -241,6 +241,22 @@ def build_parser() -> argparse.ArgumentParser:
     dask_option(p)
     criterion_options(p)
 
+    p = sub.add_parser(
+        "report",
+        parents=[common],
+        help="an interactive page: the cost map, the cell in 3-D, the cycle (default --out out/report)",
+    )
+    p.add_argument("task", help="task file (YAML)")
+    p.add_argument(
+        "--method", choices=list(METHODS), help="search method (default: the task file's, else auto)"
+    )
+    p.add_argument("--seed", type=_seed, help="random seed (default: the task file's, else 0)")
+    p.add_argument("--budget", type=_positive_int, help=budget_help)
+    p.add_argument("--open", action="store_true", help="open the page in the web browser")
+    max_exhaustive_option(p)
+    max_grid_option(p)
+    criterion_options(p)
+
     sub.add_parser("robots", parents=[common], help="list the built-in robots")
 
     p = sub.add_parser("export-urdf", parents=[common], help="write a built-in robot as URDF")

@@ -26,6 +26,11 @@ class Reason(IntEnum):
     def text(self) -> str:
         return _TEXT[self]
 
+    @property
+    def label(self) -> str:
+        """A few words for a legend."""
+        return _LABEL[self]
+
 
 _TEXT = {
     Reason.FEASIBLE: "feasible",
@@ -37,4 +42,16 @@ _TEXT = {
     Reason.NOT_FINITE: "a base coordinate or a result is not a finite number",
     Reason.FOOTPRINT: "the pedestal stands in a keep-out zone or an obstacle",
     Reason.COLLISION: "a link hits an obstacle, the floor or the arm itself",
+}
+
+_LABEL = {
+    Reason.FEASIBLE: "feasible",
+    Reason.UNREACHABLE: "out of reach",
+    Reason.NO_IK_SOLUTION: "no IK solution",
+    Reason.POSITION_LIMIT: "joint range",
+    Reason.VELOCITY_LIMIT: "speed limit",
+    Reason.TORQUE_LIMIT: "torque limit",
+    Reason.NOT_FINITE: "not finite",
+    Reason.FOOTPRINT: "pedestal in a zone",
+    Reason.COLLISION: "collision",
 }

@@ -148,6 +148,53 @@ class Solid:
     def sphere(cls, name: str, radius_m: float, position: ArrayLike) -> Solid:
         return cls(name, "sphere", (radius_m,), position)
 
+    def surface(self, segments: int = 24) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """The solid's surface as triangles in the world, for drawing: vertices (V, 3) [m] and
+        triangles (T, 3), indices into them; round shapes with ``segments`` around."""
+        if self.kind == "mesh":
+            local, triangles = self.vertices, self.triangles
+        elif self.kind == "box":
+            local = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * self.size
+            quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+            triangles = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+        elif self.kind == "cylinder":
+            local, triangles = _round_surface(np.array([1.0, 1.0]), np.array([-1.0, 1.0]), segments)
+            local = local * [self.size[0], self.size[0], self.size[1]]
+        else:
+            lat = np.linspace(0.0, np.pi, segments // 2 + 1)
+            local, triangles = _round_surface(np.sin(lat), -np.cos(lat), segments)
+            local = local * self.size[0]
+        return np.asarray(local @ self.rotation.T + self.position, dtype=np.float64), np.asarray(
+            triangles, dtype=np.int64
+        )
+
+
+def _round_surface(
+    radius: NDArray[np.float64], height: NDArray[np.float64], segments: int
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """A surface of revolution about z through rings of ``radius`` at ``height`` (bottom to top),
+    closed at both ends by a centre vertex."""
+    turn = np.linspace(0.0, 2 * np.pi, segments, endpoint=False)
+    rings = np.stack(
+        [
+            radius[:, None] * np.cos(turn)[None],
+            radius[:, None] * np.sin(turn)[None],
+            np.broadcast_to(height[:, None], (len(height), segments)),
+        ],
+        axis=-1,
+    ).reshape(-1, 3)
+    bottom, top = len(rings), len(rings) + 1
+    vertices = np.vstack([rings, [[0.0, 0.0, height[0]], [0.0, 0.0, height[-1]]]])
+    triangles = []
+    for r in range(len(height) - 1):
+        for k in range(segments):
+            a, b = r * segments + k, r * segments + (k + 1) % segments
+            triangles += [(a, b, b + segments), (a, b + segments, a + segments)]
+    last = (len(height) - 1) * segments
+    for k in range(segments):
+        triangles += [(bottom, (k + 1) % segments, k), (top, last + k, last + (k + 1) % segments)]
+    return vertices, np.array(triangles, dtype=np.int64)
+
 
 @dataclass(frozen=True)
 class Cell:

@@ -17,37 +17,9 @@ _OBSTACLE, _KEEP_OUT, _FLOOR = "#8c6d46", "#d62728", "0.6"
 
 
 def solid_faces(solid: Solid, segments: int = 24) -> list[np.ndarray]:
-    """The faces of a solid as polygons in the world, each (k, 3) [m], for drawing."""
-    if solid.kind == "box":
-        h = solid.size
-        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
-        quads = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
-        local = [corners[list(q)] for q in quads]
-    elif solid.kind == "cylinder":
-        r, half = solid.size[0], solid.size[1]
-        t = np.linspace(0.0, 2 * np.pi, segments + 1)
-        ring = np.stack([r * np.cos(t), r * np.sin(t), np.zeros_like(t)], axis=-1)
-        low, high = ring - [0, 0, half], ring + [0, 0, half]
-        local = [np.array([low[i], low[i + 1], high[i + 1], high[i]]) for i in range(segments)]
-        local += [low[:-1], high[:-1]]
-    else:
-        r = solid.size[0]
-        lat = np.linspace(0.0, np.pi, segments // 2 + 1)
-        lon = np.linspace(0.0, 2 * np.pi, segments + 1)
-        point = np.stack(
-            [
-                r * np.sin(lat)[:, None] * np.cos(lon)[None],
-                r * np.sin(lat)[:, None] * np.sin(lon)[None],
-                r * np.cos(lat)[:, None] * np.ones_like(lon)[None],
-            ],
-            axis=-1,
-        )
-        local = [
-            np.array([point[i, j], point[i, j + 1], point[i + 1, j + 1], point[i + 1, j]])
-            for i in range(len(lat) - 1)
-            for j in range(len(lon) - 1)
-        ]
-    return [face @ solid.rotation.T + solid.position for face in local]
+    """The triangles of a solid's surface in the world, each (3, 3) [m], for drawing."""
+    vertices, triangles = solid.surface(segments)
+    return list(vertices[triangles])
 
 
 def _draw_cell(
@@ -63,9 +35,7 @@ def _draw_cell(
         (keep_out, _KEEP_OUT, 0.15, "keep-out zone"),
     ):
         for solid in solids:
-            faces = Poly3DCollection(
-                solid_faces(solid), facecolor=colour, edgecolor=colour, alpha=alpha, lw=0.3
-            )
+            faces = Poly3DCollection(solid_faces(solid), facecolor=colour, edgecolor="none", alpha=alpha)
             ax.add_collection3d(faces)  # type: ignore[attr-defined]
             top = solid.position + [0.0, 0.0, float(np.abs(solid.rotation @ solid.size).max())]
             ax.text(*top, solid.name, fontsize=8, color=colour)  # type: ignore[attr-defined]

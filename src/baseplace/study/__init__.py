@@ -10,6 +10,8 @@ Each returns plain result objects; nothing here prints, draws or parses argument
   of every figure;
 - :func:`check_reachable`, :func:`check_grid_size`: refuse a run that cannot succeed
   (:class:`InputError`);
+- :func:`build_report`: everything the browser report shows (:class:`Report`), with
+  :func:`cycle` (:class:`Cycle`), the arm along its cycle;
 - :func:`connect` and :class:`Remote`: the exhaustive passes on a Dask cluster.
 """
 
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 from .checks import DEFAULT_MAX_GRID, REACH_SAMPLE, check_grid_size, check_reachable, sample_bases
 from .cost_maps import CostMaps, cost_maps
+from .cycle import Cycle, cycle
 from .figure_data import (
     ArmPoses,
     Marker,
@@ -31,6 +34,7 @@ from .figure_data import (
 from .fronts import OBJECTIVES, Front, non_dominated, pareto_front, parse_objectives
 from .problem import InputError, PlacementProblem, Progress, quiet
 from .remote import LOCAL, ReadAhead, Remote, connect, sweep_chunk
+from .report_data import CostMap, MapSlice, Report, TableRow, build_report
 from .searches import Run, method_label, run_method
 from .summary import Improvement, cost_under, improvement
 from .table import HUMAN, OPTIMUM, SEARCH, TABLE_GAMMAS, Comparison, Row, compare, table_criteria
@@ -49,6 +53,13 @@ __all__ = [
     "SEARCH",
     "TABLE_GAMMAS",
     "ArmPoses",
+    "CostMap",
+    "Cycle",
+    "MapSlice",
+    "Report",
+    "TableRow",
+    "build_report",
+    "cycle",
     "Comparison",
     "CostMaps",
     "Improvement",

@@ -48,7 +48,7 @@ def torque_profile(
     trajectory (with each move's payload)."""
     times, torques = [], []
     offset = 0.0
-    for move, t, (q, qd, qdd) in _along_moves(task, ev, samples):
+    for move, t, (q, qd, qdd) in along_moves(task, ev, samples):
         payload = task.payload_kg if move.payload_kg is None else move.payload_kg
         torques.append(robot.with_payload(payload).inverse_dynamics(q, qd, qdd))
         times.append(t + offset)
@@ -83,33 +83,46 @@ class ArmPoses:
 def arm_poses(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples: int = 60) -> ArmPoses:
     """The arm at the start and goal of each move and the tool's path, at the first base of ``ev``."""
     base = np.asarray(ev.bases[0], dtype=float)
+    q_keys = np.array([ev.q_start[0, m] for m in range(len(task.moves))] + [ev.q_goal[0, -1]])
+    kin = robot.forward_kinematics(q_keys)
+    points = np.concatenate(
+        [np.zeros((len(q_keys), 1, 3)), kin.frames[..., :3, 3], kin.tool_point[:, None]], axis=1
+    )
+    path = np.concatenate(
+        [robot.forward_kinematics(q).tool_point for _, _, (q, _, _) in along_moves(task, ev, samples)]
+    )
+    return ArmPoses(
+        label,
+        base,
+        to_world(base, points),
+        to_world(base, path),
+        capsule_ends(robot, base, q_keys),
+    )
+
+
+def to_world(base: FloatArray, points: FloatArray) -> FloatArray:
+    """Points (..., 3) in the robot's base frame, in the world, for a base ``(x, y, z[, yaw])``."""
     yaw = float(base[3]) if base.size == 4 else 0.0
     c, s = np.cos(yaw), np.sin(yaw)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return np.asarray(points @ rot.T + base[:3], dtype=np.float64)
 
-    def world(points: FloatArray) -> FloatArray:
-        return np.asarray(points @ rot.T + base[:3], dtype=np.float64)
 
-    q_keys = [ev.q_start[0, m] for m in range(len(task.moves))] + [ev.q_goal[0, -1]]
-    poses, links = [], []
+def capsule_ends(robot: RobotModel, base: FloatArray, q: FloatArray) -> FloatArray:
+    """Both ends of every collision capsule's segment in the world, shape (m, C, 2, 3), for
+    joint positions ``q`` (m, n) at a base ``(x, y, z[, yaw])``."""
     caps = robot.collision
-    for q in q_keys:
-        kin = robot.forward_kinematics(q)
-        points = np.vstack([np.zeros(3), kin.frames[:, :3, 3], kin.tool_point[None]])
-        poses.append(world(points))
-        frames = np.concatenate([np.eye(4)[None], kin.frames])  # body 0 is the base
-        r, t = frames[caps.body, :3, :3], frames[caps.body, :3, 3]
-        ends = np.stack(
-            [np.einsum("cij,cj->ci", r, caps.a) + t, np.einsum("cij,cj->ci", r, caps.b) + t], axis=1
-        )
-        links.append(world(ends))
-    path = [
-        world(robot.forward_kinematics(q).tool_point) for _, _, (q, _, _) in _along_moves(task, ev, samples)
-    ]
-    return ArmPoses(label, base, np.array(poses), np.concatenate(path), np.array(links))
+    frames = robot.forward_kinematics(q).frames
+    frames = np.concatenate([np.broadcast_to(np.eye(4), (len(q), 1, 4, 4)), frames], axis=1)  # body 0
+    body = frames[:, caps.body]
+    r, t = body[..., :3, :3], body[..., :3, 3]
+    ends = np.stack(
+        [np.einsum("mcij,cj->mci", r, caps.a) + t, np.einsum("mcij,cj->mci", r, caps.b) + t], axis=2
+    )
+    return to_world(base, ends)
 
 
-def _along_moves(
+def along_moves(
     task: Task, ev: Evaluation, samples: int
 ) -> Iterator[tuple[Move, FloatArray, tuple[FloatArray, FloatArray, FloatArray]]]:
     """Per move: the move, ``samples`` times from its start [s], and ``(q, qd, qdd)`` at those

@@ -10,6 +10,7 @@ from .compare import cmd_compare, cmd_demo
 from .cost_map import cmd_map
 from .evaluate_solve import cmd_evaluate, cmd_solve
 from .front import cmd_pareto
+from .report import cmd_report
 from .robots import cmd_export_urdf, cmd_robots
 from .shared import check_out
 
@@ -21,6 +22,7 @@ def run(args: argparse.Namespace) -> int:
         "compare": cmd_compare,
         "map": cmd_map,
         "pareto": cmd_pareto,
+        "report": cmd_report,
         "robots": cmd_robots,
         "export-urdf": cmd_export_urdf,
         "demo": cmd_demo,

@@ -1,0 +1,181 @@
+"""The report's data against independent facts: the cycle reaches the task's points (FK of the IK
+solutions), its power integrates to the evaluation's work, the map's slices are the exhaustive maps,
+the recommendation is the exhaustive optimum, the warnings fire when they should; the page is one
+self-contained file."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import baseplace as bp
+from baseplace import study
+from baseplace.cli import main
+from baseplace.io.taskfile import load_task_file
+from baseplace.kernels.reasons import Reason
+from baseplace.report import PLOT_IDS, render
+from baseplace.search import SearchSpace
+from baseplace.study.report_data import LIMIT_SHARE, TIE_DISTANCE_M, cost_map, distant_tie
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+ARM = bp.load_robot("paper-arm")
+TASK = bp.Task(moves=(bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
+PROBLEM = bp.PlacementProblem(
+    ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.1:1", "y": "-1:0.1:1", "z": 0}), human=[0, 0, 0]
+)
+
+
+@pytest.fixture(scope="module")
+def ur5e() -> study.PlacementProblem:
+    """The UR5e palletizing example on a coarser grid with every yaw: four moves, a cell, slices."""
+    tf = load_task_file(EXAMPLES / "ur5e_palletizing.yaml")
+    space = SearchSpace.from_ranges({"x": "-0.6:0.1:0.6", "y": "-0.2:0.1:0.2", "z": 0.5, "yaw": "-180:90:90"})
+    return dataclasses.replace(tf.problem, space=space)
+
+
+def test_the_cycle_passes_through_every_task_point(ur5e: study.PlacementProblem) -> None:
+    report = study.build_report(ur5e, "grid")
+    points = study.task_points(ur5e.task)
+    assert len(report.cycles) == 2  # the designer's base is feasible here
+    for c in report.cycles:
+        ends = [0, *np.flatnonzero(np.diff(c.move)) + 1]  # each move's first sample
+        starts = c.tool_xyz[ends]
+        np.testing.assert_allclose(starts, points[:-1], atol=1e-6)
+        np.testing.assert_allclose(c.tool_xyz[-1], points[-1], atol=1e-6)
+
+
+def test_the_cycle_power_integrates_to_the_evaluations_work(ur5e: study.PlacementProblem) -> None:
+    report = study.build_report(ur5e, "grid")
+    rec = report.recommended
+    fine = study.cycle(ur5e.robot, ur5e.task, rec, "fine", samples=4001)
+    joints = rec.energy_joints
+    work = sum(fine.energy_j(j) for j in joints)
+    # the trapezoidal rule on 4001 samples against the evaluator's Gauss quadrature
+    assert work == pytest.approx(float(rec.absolute_work_j[0]), rel=1e-3)
+    # rest to rest, each joint's signed work per move is its share of the potential energy change
+    for m in range(len(ur5e.task.moves)):
+        at = fine.move == m
+        signed = np.trapezoid(fine.power_w[at], fine.time_s[at], axis=0)
+        np.testing.assert_allclose(
+            signed, rec.move_work_j[0, m], atol=2e-3 * np.abs(rec.move_work_j[0]).max()
+        )
+
+
+def test_the_map_slices_are_the_exhaustive_maps(ur5e: study.PlacementProblem) -> None:
+    maps = study.cost_maps(ur5e)
+    cm = cost_map(maps, ur5e.criterion)
+    cost, _ = maps.cost(ur5e.criterion)
+    reason = maps.any_reason().reshape(cost.shape)
+    assert cm.held_axes == (3,) and len(cm.slices) == cm.slices_in_space == 4
+    for k, s in enumerate(cm.slices):
+        np.testing.assert_array_equal(s.cost, cost[:, :, 0, k])
+        np.testing.assert_array_equal(s.reason, reason[:, :, 0, k])
+    best = np.unravel_index(int(np.argmin(cost)), cost.shape)
+    assert cm.optimum_slice == best[3]
+    assert {Reason(r) for s in cm.slices for r in np.unique(s.reason)} >= {Reason.FEASIBLE}
+    few = cost_map(maps, ur5e.criterion, max_slices=2)
+    assert len(few.slices) == 2 and few.slices[few.optimum_slice].held == (ur5e.space.values[3][best[3]],)
+
+
+def test_the_recommendation_is_the_exhaustive_optimum_when_the_search_misses_it() -> None:
+    report = study.build_report(PROBLEM, "random", budget=5, seed=1)
+    maps = study.cost_maps(PROBLEM)
+    base, best = maps.best(PROBLEM.criterion)
+    assert report.recommended.cost[0] == pytest.approx(best)
+    np.testing.assert_allclose(report.recommended.bases[0], base)
+    assert report.recommended_by == "the exhaustive search"
+    assert any("above the exhaustive optimum" in w for w in report.warnings)
+    assert [r.strategy for r in report.rows] == ["Designer's base", "Random (index-ed)", "Exhaustive search"]
+    assert report.saving.best_cost == pytest.approx(best)
+
+
+def test_a_peak_near_its_rating_is_a_warning() -> None:
+    first = study.build_report(PROBLEM, "grid")
+    peak = first.recommended.peak_torque_nm[0]
+    rated = np.where(peak > 1e-9, peak / 0.97, np.inf)  # every moving joint at 97% of its rating
+    robot = dataclasses.replace(ARM, torque_limits=rated)
+    report = study.build_report(dataclasses.replace(PROBLEM, robot=robot), "grid")
+    np.testing.assert_allclose(report.recommended.bases[0], first.recommended.bases[0])
+    near = [w for w in report.warnings if "of its rated torque" in w]
+    assert len(near) == int(np.sum(peak > 1e-9)) and all("97.0%" in w for w in near)
+    assert np.nanmax(report.torque_share) >= LIMIT_SHARE
+    assert not any("of its rated" in w for w in first.warnings)  # the paper's arm has no ratings
+
+
+def test_a_distant_base_of_nearly_the_same_cost_is_a_tie() -> None:
+    space = SearchSpace.from_ranges({"x": "0:0.1:1", "y": 0, "z": 0})
+    cost = np.linspace(10.0, 20.0, space.size)
+    for near, far in ((10.05, None), (10.05, 10.05)):
+        values = cost.copy()
+        values[1] = near  # 0.1 m from the optimum: a neighbour in its valley, not a tie
+        if far is not None:
+            values[8] = far  # 0.8 m away
+        maps = _maps(space, values)
+        tie = distant_tie(maps, PROBLEM.criterion, space.bases(np.array([0, 0, 0])))
+        if far is None:
+            assert tie is None
+        else:
+            assert tie is not None and tie[0][0] == pytest.approx(0.8) and tie[1] == pytest.approx(0.005)
+            assert np.linalg.norm(tie[0][:3]) >= TIE_DISTANCE_M
+
+
+def _maps(space: SearchSpace, index_ed: np.ndarray) -> study.CostMaps:
+    shape = (1, *space.shape)
+    values = index_ed.reshape(shape)
+    return study.CostMaps(
+        space=space,
+        labels=("only",),
+        feasible=np.ones(shape, dtype=bool),
+        reason=np.zeros(shape, dtype=np.int64),
+        index_ed=values,
+        energy_j=values,
+        absolute_work_j=values,
+        critic_torque_nm=values,
+        wall_s=0.0,
+    )
+
+
+def test_the_page_is_one_self_contained_file(tmp_path: Path) -> None:
+    report = study.build_report(PROBLEM, "pacs", seed=0)
+    page = render(report)
+    for plot in PLOT_IDS:
+        assert f'id="{plot}"' in page
+    assert not re.search(r"<script[^>]+src=|<link[^>]+href=|<img[^>]+src=\"?http", page)
+    assert "plotly.js v" in page[:20_000]  # plotly's own bundle, embedded in the head
+    written = bp.write_report(report, tmp_path)
+    assert sorted(Path(f).name for f in written) == ["report.html", "report.json"]
+    document = json.loads((tmp_path / "report.json").read_text())
+    assert document["recommended"]["base"] == pytest.approx(list(report.recommended.bases[0][:3]))
+    assert document["cost_map"]["slices"][0]["cost"][0][0] is None  # infeasible corner: null, not 0
+    assert len(document["cycles"]) == 2 and document["warnings"] == report.warnings
+
+
+def test_report_command_writes_the_page_and_prints_the_recommendation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "r"
+    assert main(["report", str(EXAMPLES / "example3.yaml"), "--out", str(out), "--quiet", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    # the task file's method is the paper's PACS, which misses Example 3's optimum (23.03 J vs 21.02 J)
+    assert printed["recommended"]["found_by"] == "the exhaustive search"
+    assert any(w.startswith("PACS ended") for w in printed["warnings"])
+    assert {Path(f).name for f in printed["files"]} == {"report.html", "report.json"}
+    assert not (out / "report.sweep").exists()  # the exhaustive pass's store is cleared at the end
+    assert (out / "report.html").stat().st_size < 10e6
+
+
+def test_report_of_a_bad_task_file_is_a_one_line_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot: paper-arm\nmoves: []\n")
+    out = tmp_path / "r"
+    assert main(["report", str(bad), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("baseplace: error:") and "bad.yaml" in err and "\n" not in err
+    assert not (out / "report.html").exists()

@@ -1,0 +1,129 @@
+"""The report in a real browser: Debian's headless Chromium, driven by playwright, opens the page
+of a shipped example and finds every plot drawn, no console error, an arm that moves with the
+time slider and a screenshot that is not blank. `make test` installs Chromium where it is missing.
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from helpers import MEASURED
+from PIL import Image
+from playwright.sync_api import Browser, Page, sync_playwright
+
+from baseplace.cli import main
+from baseplace.report import PLOT_IDS
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+#: As root, Chromium needs --no-sandbox; WebGL (the 3-D view) renders in software; and with the
+#: background-networking flags it makes no connection to a closed network.
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+ALL_DRAWN = (
+    "ids => ids.every(id => document.querySelector('#' + id + ' .main-svg'))"
+    " && document.querySelector('#cell-3d canvas') !== null"
+)
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Browser]:
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.fail("no Chromium on this machine: `make test` installs Debian's chromium package")
+    with sync_playwright() as p:
+        launched = p.chromium.launch(executable_path=chromium, args=CHROMIUM_FLAGS)
+        yield launched
+        launched.close()
+
+
+def _report(tmp_path: Path, example: str) -> Path:
+    out = tmp_path / example
+    assert main(["report", str(EXAMPLES / example), "--out", str(out), "--quiet"]) == 0
+    return out / "report.html"
+
+
+def _open(browser: Browser, page_file: Path) -> tuple[Page, list[str], float]:
+    """The page, its console errors, and the seconds until every plot was drawn."""
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    errors: list[str] = []
+    page.on("console", lambda message: errors.append(message.text) if message.type == "error" else None)
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    start = time.perf_counter()
+    page.goto(page_file.as_uri())
+    page.wait_for_function(ALL_DRAWN, arg=list(PLOT_IDS), timeout=60_000)
+    return page, errors, time.perf_counter() - start
+
+
+#: The recommended arm's vertex x in the page's data (plotly keeps a typed array as its base64 spec).
+ARM_X = (
+    "() => JSON.stringify(document.getElementById('cell-3d').data"
+    ".find(t => t.name === 'Recommended base: arm').x)"
+)
+
+
+def _arm_x(page: Page) -> str:
+    found: str = page.evaluate(ARM_X)
+    return found
+
+
+def _picture(png: bytes) -> np.ndarray[Any, Any]:
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def test_the_report_of_a_cell_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path) -> None:
+    page, errors, _ = _open(browser, _report(tmp_path, "example3_cell.yaml"))
+    for plot in PLOT_IDS:
+        box = page.locator(f"#{plot}").bounding_box()
+        assert box is not None and box["width"] > 100 and box["height"] > 100, plot
+        assert page.locator(f"#{plot} .main-svg").count() > 0, plot
+    assert page.locator("#cost-map .heatmaplayer image, #cost-map .hm image").count() > 0
+    assert page.locator("#cycle .scatterlayer .trace").count() >= 12
+    canvas = page.locator("#cell-3d canvas").first.bounding_box()
+    assert canvas is not None and canvas["width"] > 100
+    assert "Recommended base" in page.inner_text("#recommendation")
+
+    scene = page.locator("#cell-3d")
+    before_x, before_png = _arm_x(page), scene.screenshot()
+    rail = page.locator("#cell-3d .slider-rail-touch-rect").bounding_box()
+    assert rail is not None
+    page.mouse.click(rail["x"] + 0.7 * rail["width"], rail["y"] + rail["height"] / 2)
+    page.wait_for_function(f"x0 => ({ARM_X})() !== x0", arg=before_x, timeout=10_000)
+    page.wait_for_timeout(500)  # the new pose drawn
+    after_x, after_png = _arm_x(page), scene.screenshot()
+    assert after_x != before_x and len(after_x) > 100
+    changed = np.any(_picture(before_png) != _picture(after_png), axis=-1).mean()
+    assert changed > 0.001, f"the drawn scene barely changed ({changed:.2%} of its pixels)"
+
+    whole = _picture(page.screenshot(full_page=True))
+    assert np.mean(np.all(whole > 245, axis=-1)) < 0.97, "the screenshot is (almost) blank"
+    assert len(np.unique(whole.reshape(-1, 3)[::97], axis=0)) > 50
+    assert errors == []
+
+
+def test_example3s_report_size_and_opening_time(browser: Browser, tmp_path: Path) -> None:
+    page_file = _report(tmp_path, "example3.yaml")
+    size_mb = page_file.stat().st_size / 1e6
+    times = []
+    for _ in range(3):
+        page, errors, seconds = _open(browser, page_file)
+        times.append(seconds)
+        assert errors == []
+        page.close()
+    MEASURED.append(
+        f"Example 3's report (40,401-base map): {size_mb:.1f} MB, opened with every plot drawn in "
+        f"{np.median(times):.2f} s (median of 3; {min(times):.2f}-{max(times):.2f} s)"
+    )
+    assert size_mb < 10  # the issue's bound on the page itself, which this test's data fixes
