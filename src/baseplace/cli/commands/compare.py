@@ -12,6 +12,7 @@ from ... import reports, study
 from ...io.taskfile import TaskFile, TaskFileError, parse_task_text
 from ..output import Progress, atomic_write_text
 from .figures import compare_figures
+from .report import report_and_print
 from .shared import (
     check_reachable,
     emit,
@@ -150,4 +151,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
     args.budget = None
     args.max_grid = study.DEFAULT_MAX_GRID
     out = out_dir(args, default="out/demo")
-    return compare_and_report(args, tf, out)
+    assert out is not None
+    status = compare_and_report(args, tf, out)
+    if not args.json:  # one JSON document: the comparison's
+        print()
+    # the page a designer opens, written beside the figures
+    return status or report_and_print(args, tf, out, "auto", show=not args.json)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import shutil
 import webbrowser
+from pathlib import Path
 
 from ... import reports, study
+from ...io.taskfile import TaskFile
 from .shared import (
     check_reachable,
     criterion_from_args,
@@ -25,12 +27,19 @@ DEFAULT_OUT = "out/report"
 
 def cmd_report(args: argparse.Namespace) -> int:
     tf = load(args)
-    problem = tf.problem
-    method = args.method or tf.method.name
-    criterion = criterion_from_args(args, tf, method)
-    check_reachable(args, problem, criterion)
     out = out_dir(args, default=DEFAULT_OUT)
     assert out is not None
+    return report_and_print(args, tf, out, args.method or tf.method.name)
+
+
+def report_and_print(
+    args: argparse.Namespace, tf: TaskFile, out: Path, method: str, show: bool = True
+) -> int:
+    """Build the report of ``tf`` with ``method``, write it into ``out`` and print its summary
+    (unless not ``show``)."""
+    problem = tf.problem
+    criterion = criterion_from_args(args, tf, method)
+    check_reachable(args, problem, criterion)
     # the exhaustive passes stream into OUT/report.sweep: run again after a stop, they resume
     store = out / "report.sweep"
     progress = make_progress(args, f"report: {study.method_label(method, criterion)} and the map")
@@ -60,8 +69,9 @@ def cmd_report(args: argparse.Namespace) -> int:
     ]
     del report  # its maps are memory maps of the sweep's files, no longer needed
     shutil.rmtree(store, ignore_errors=True)
-    if args.open:
+    if getattr(args, "open", False):
         webbrowser.open((out / "report.html").resolve().as_uri())
     summary = {"task": task_summary(tf), **{k: document[k] for k in ("recommended", "warnings", "table")}}
-    emit(args, {**summary, "files": written}, "\n".join(lines) + files_text(written))
+    if show:
+        emit(args, {**summary, "files": written}, "\n".join(lines) + files_text(written))
     return 0
