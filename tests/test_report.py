@@ -78,8 +78,11 @@ def test_the_map_slices_are_the_exhaustive_maps(ur5e: study.PlacementProblem) ->
     best = np.unravel_index(int(np.argmin(cost)), cost.shape)
     assert cm.optimum_slice == best[3]
     assert {Reason(r) for s in cm.slices for r in np.unique(s.reason)} >= {Reason.FEASIBLE}
-    few = cost_map(maps, ur5e.criterion, max_slices=2)
-    assert len(few.slices) == 2 and few.slices[few.optimum_slice].held == (ur5e.space.values[3][best[3]],)
+    for few in (
+        cost_map(maps, ur5e.criterion, max_slices=2),
+        cost_map(maps, ur5e.criterion, max_bases=2 * cost.shape[0] * cost.shape[1] + 1),
+    ):
+        assert len(few.slices) == 2 and few.slices[few.optimum_slice].held == (ur5e.space.values[3][best[3]],)
 
 
 def test_the_recommendation_is_the_exhaustive_optimum_when_the_search_misses_it() -> None:

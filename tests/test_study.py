@@ -32,11 +32,13 @@ def coarse(tmp_path: Path) -> Path:
     return path
 
 
-def test_the_readme_python_example_runs() -> None:
+def test_the_readme_python_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
     assert blocks, "the README has no Python example"
     namespace: dict[str, object] = {}
+    monkeypatch.chdir(tmp_path)  # it writes out/report/
     exec(compile(blocks[0], "README.md", "exec"), namespace)  # noqa: S102 (our own README)
+    assert (tmp_path / "out" / "report" / "report.html").is_file()
     table = namespace["table"]
     assert isinstance(table, study.Comparison)
     # the searched rows beat the human base on the paper's Example 3 (a claim of the paper)

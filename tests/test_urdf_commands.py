@@ -45,7 +45,7 @@ def so100_task(tmp_path: Path) -> Path:
     return task
 
 
-@pytest.mark.parametrize("command", ["evaluate", "solve", "map", "compare"])
+@pytest.mark.parametrize("command", ["evaluate", "solve", "map", "compare", "report"])
 def test_every_command_runs_with_a_numeric_urdf_robot(
     so100_task: Path, command: str, capsys: pytest.CaptureFixture[str]
 ) -> None:

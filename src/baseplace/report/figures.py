@@ -29,7 +29,7 @@ REASON_COLOURS = {
     Reason.COLLISION: "#e7298a",
 }
 #: Significant digits of the costs stored in a map slice's slider steps.
-DIGITS = 6
+DIGITS = 5
 
 
 def _missing(values: np.ndarray) -> np.ndarray:

@@ -128,6 +128,8 @@ def _play_buttons() -> dict[str, Any]:
         "fromcurrent": True,
         "transition": {"duration": 0},
     }
+    # pausing interrupts the playing animation, whose promise plotly then leaves rejected: the
+    # console shows "Uncaught (in promise) undefined", harmless, and no other mode pauses
     pause = {"frame": {"duration": 0, "redraw": False}, "mode": "immediate", "transition": {"duration": 0}}
     return {
         "type": "buttons",

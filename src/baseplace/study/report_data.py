@@ -37,8 +37,10 @@ LIMIT_SHARE = 0.95
 #: joint 1's angles).
 TIE_SHARE = 0.01
 TIE_DISTANCE_M = 0.2
-#: The most slices of the cost map the report holds (the optimum's slice always among them).
+#: The most slices of the cost map the report holds, and the most bases in all of them (a page
+#: stays a few MB); the optimum's slice is always among them.
 MAX_SLICES = 48
+MAX_MAP_BASES = 250_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -379,10 +381,12 @@ def slice_value(name: str, value: float) -> str:
     return f"{np.rad2deg(value):.4g} deg" if name == "yaw" else f"{value:.4g} m"
 
 
-def cost_map(maps: CostMaps, criterion: Criterion, max_slices: int = MAX_SLICES) -> CostMap:
+def cost_map(
+    maps: CostMaps, criterion: Criterion, max_slices: int = MAX_SLICES, max_bases: int = MAX_MAP_BASES
+) -> CostMap:
     """The map under ``criterion`` as slices over :func:`~.figure_data.plane_axes`: one per value
-    of every other coordinate with several values, at most ``max_slices`` of them (evenly spread,
-    the optimum's always kept)."""
+    of every other coordinate with several values, at most ``max_slices`` of them and at most
+    ``max_bases`` bases in all (evenly spread, the optimum's always kept)."""
     space = maps.space
     axes = plane_axes(space)
     if axes is None:
@@ -395,6 +399,7 @@ def cost_map(maps: CostMaps, criterion: Criterion, max_slices: int = MAX_SLICES)
     flat = int(np.argmin(cost))
     best = np.unravel_index(flat, cost.shape)
     best_combo = tuple(int(best[i]) for i in held_axes)
+    max_slices = max(1, min(max_slices, max_bases // (space.shape[a] * space.shape[b])))
     keep = sorted(
         {*np.linspace(0, len(combos) - 1, min(max_slices, len(combos))).round().astype(int).tolist()}
         | {combos.index(best_combo)}
