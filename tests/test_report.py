@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import example_robot_data
 
 import baseplace as bp
 from baseplace import study
@@ -182,3 +183,35 @@ def test_report_of_a_bad_task_file_is_a_one_line_error(
     err = capsys.readouterr().err.strip()
     assert err.startswith("baseplace: error:") and "bad.yaml" in err and "\n" not in err
     assert not (out / "report.html").exists()
+
+
+def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of points (P, 3) to the segment a-b, written out from the projection."""
+    ab = b - a
+    t = np.clip(((points - a) @ ab) / max(float(ab @ ab), 1e-300), 0.0, 1.0)
+    return np.asarray(np.linalg.norm(points - (a + t[:, None] * ab), axis=1))
+
+
+def test_a_urdf_arm_is_drawn_from_its_collision_geometry_inside_its_capsules() -> None:
+    robot = bp.load_robot(str(example_robot_data("ur_description/urdf/ur5_robot.urdf")), tip="tool0")
+    drawing = robot.drawing
+    assert drawing is not None and len(drawing.triangles) > 100
+    caps = robot.collision
+    # each body's drawn vertices lie within that body's capsules: the capsule that holds a mesh holds
+    # its convex hull, and the outline's vertices are averages of the hull's
+    for body in np.unique(drawing.body):
+        points = drawing.vertices[drawing.body == body]
+        own = np.flatnonzero(caps.body == body)
+        assert len(own), f"body {body} is drawn but has no capsule"
+        inside = np.min(
+            [_segment_distance(points, caps.a[c], caps.b[c]) - caps.radius[c] for c in own], axis=0
+        )
+        assert inside.max() <= 1e-9, f"body {body}: a drawn vertex {inside.max():.3g} m outside its capsules"
+    # posed at the bodies' frames: a rigid motion of each body's vertices
+    q = np.array([[0.3, -1.2, 1.0, -0.4, 0.8, 0.1]])
+    frames = np.concatenate([np.eye(4)[None, None], robot.forward_kinematics(q).frames], axis=1)
+    posed = drawing.posed(frames)[0]
+    for body in np.unique(drawing.body):
+        at = drawing.body == body
+        pose = frames[0, body]
+        np.testing.assert_allclose(posed[at], drawing.vertices[at] @ pose[:3, :3].T + pose[:3, 3], atol=1e-12)

@@ -1,6 +1,7 @@
 """The report in a real browser: Debian's headless Chromium, driven by playwright, opens the page
-of a shipped example and finds every plot drawn, no console error, an arm that moves with the
-time slider and a screenshot that is not blank. `make test` installs Chromium where it is missing.
+of a shipped example (and of a URDF arm drawn from its meshes) and finds every plot drawn, no
+console error, an arm that moves with the time slider and a screenshot that is not blank.
+`make test` installs Chromium where it is missing.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from helpers import MEASURED
+from helpers import MEASURED, example_robot_data
 from PIL import Image
 from playwright.sync_api import Browser, Page, sync_playwright
 
@@ -49,9 +50,24 @@ def browser() -> Iterator[Browser]:
         launched.close()
 
 
+#: A URDF nobody here wrote, drawn from its collision meshes (a small search: the page is the point).
+UR5_TASK = """
+robot: {{urdf: {urdf}, tip: tool0}}
+moves:
+  - {{start: [0.4, 0.3, 0.3], goal: [0.4, -0.3, 0.5], duration: 1.5}}
+  - {{start: [0.4, -0.3, 0.5], goal: [0.4, 0.3, 0.3], duration: 1.5}}
+human: [0, 0, 0]
+search: {{x: "-0.2:0.05:0.2", y: "-0.2:0.05:0.2", z: 0}}
+"""
+
+
 def _report(tmp_path: Path, example: str) -> Path:
-    out = tmp_path / example
-    assert main(["report", str(EXAMPLES / example), "--out", str(out), "--quiet"]) == 0
+    task = EXAMPLES / example
+    if example == "ur5 URDF":
+        task = tmp_path / "ur5.yaml"
+        task.write_text(UR5_TASK.format(urdf=example_robot_data("ur_description/urdf/ur5_robot.urdf")))
+    out = tmp_path / "report"
+    assert main(["report", str(task), "--out", str(out), "--quiet"]) == 0
     return out / "report.html"
 
 
@@ -83,8 +99,9 @@ def _picture(png: bytes) -> np.ndarray[Any, Any]:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
 
 
-def test_the_report_of_a_cell_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path) -> None:
-    page, errors, _ = _open(browser, _report(tmp_path, "example3_cell.yaml"))
+@pytest.mark.parametrize("example", ["example3_cell.yaml", "ur5 URDF"])
+def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path, example: str) -> None:
+    page, errors, _ = _open(browser, _report(tmp_path, example))
     for plot in PLOT_IDS:
         box = page.locator(f"#{plot}").bounding_box()
         assert box is not None and box["width"] > 100 and box["height"] > 100, plot

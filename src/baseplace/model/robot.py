@@ -14,6 +14,7 @@ from ..kernels.dynamics import inverse_dynamics
 from ..kernels.kinematics import Kinematics, forward_kinematics
 from ..kernels.reasons import Reason
 from .collision import DEFAULT_LINK_RADIUS_M, Capsules, skeleton
+from .drawing import BodyMeshes
 from .ik import IKSolver, fit_position_limits, is_pose
 from .ik_numeric import NumericIK
 from .ik_recognise import recognise_closed_form
@@ -72,6 +73,8 @@ class RobotModel:
     collision : Capsules
         Collision geometry; when not given, the chain's skeleton of
         :data:`~baseplace.model.collision.DEFAULT_LINK_RADIUS_M` capsules.
+    drawing : BodyMeshes or None
+        Surfaces of the bodies for drawing (a URDF's collision elements); None: draw the capsules.
     """
 
     name: str
@@ -85,6 +88,7 @@ class RobotModel:
     ik: IKSolver = cast(IKSolver, None)  # None: found from the chain (see __post_init__)
     source: str = ""
     collision: Capsules = cast(Capsules, None)  # None: the chain's skeleton (see __post_init__)
+    drawing: BodyMeshes | None = None
 
     def __post_init__(self) -> None:
         n = self.chain.n_joints

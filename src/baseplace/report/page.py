@@ -69,8 +69,8 @@ def render(report: Report) -> str:
         )
     sections += [
         "<h2>The cell</h2>",
-        '<p class="note">The arm is drawn as the capsules its collision check uses. Play, or drag the '
-        "time slider; drag the view to turn the cell.</p>",
+        f'<p class="note">{_drawn_as(report)} Play, or drag the time slider; drag the view to turn '
+        "the cell.</p>",
         _plot(scene_figure(report), "cell-3d"),
         "<h2>The cycle at both bases</h2>",
         _plot(cycle_figure(report), "cycle"),
@@ -90,6 +90,15 @@ def render(report: Report) -> str:
     )
 
 
+def _drawn_as(report: Report) -> str:
+    drawing = report.problem.robot.drawing
+    if drawing is None:
+        return "The arm is drawn as the capsules its collision check uses."
+    return (
+        f"The arm is drawn from {html.escape(drawing.source)}; the collision check uses capsules around them."
+    )
+
+
 def _plot(fig: Any, div_id: str) -> str:
     return str(
         pio.to_html(
@@ -97,6 +106,7 @@ def _plot(fig: Any, div_id: str) -> str:
             full_html=False,
             include_plotlyjs=False,
             div_id=div_id,
+            auto_play=False,  # the 3-D view waits for its play button
             config={"displaylogo": False, "responsive": True},
         )
     )

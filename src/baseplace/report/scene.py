@@ -3,12 +3,14 @@ through the cycle under a time slider, with the task's points, the obstacles and
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 import plotly.graph_objects as go
 
 from ..model.cell import Solid
+from ..study.cycle import Cycle
 from ..study.figure_data import task_points
 from ..study.report_data import Report
 from .figures import DESIGNER, RECOMMENDED
@@ -18,6 +20,9 @@ from .shapes import capsule_prisms
 OBSTACLE, KEEP_OUT, FLOOR = "#8c6d46", "#d62728", "#9e9e9e"
 #: Milliseconds per frame when playing (a frame is one sample of the cycle).
 FRAME_MS = 40
+#: The most vertex coordinates the frames hold in all (a robot drawn from meshes gets every
+#: second sample or fewer, so that the page stays a few MB).
+MAX_FRAME_VALUES = 400_000
 
 
 def scene_figure(report: Report) -> go.Figure:
@@ -64,18 +69,20 @@ def scene_figure(report: Report) -> go.Figure:
                 hoverinfo="skip",
             )
         )
-        vertices, triangles = capsule_prisms(c.links_xyz, c.radius_m)
+        vertices, triangles = _arm_surface(report, c)
         moving.append((c, vertices.astype(np.float32)))
         fig.add_trace(_mesh(vertices[0], triangles, colour, 1.0, f"{c.label}: arm"))
     arms = [len(fig.data) - 2 * len(moving) + 2 * i + 1 for i in range(len(moving))]  # path, arm, ...
     times = report.cycles[0].time_s
+    values = len(times) * sum(v.shape[1] * 3 for _, v in moving)
+    shown = range(0, len(times), max(1, math.ceil(values / MAX_FRAME_VALUES)))
     fig.frames = [
         go.Frame(
             name=str(k),
             data=[go.Mesh3d(x=v[k, :, 0], y=v[k, :, 1], z=v[k, :, 2]) for _, v in moving],
             traces=arms,
         )
-        for k in range(len(times))
+        for k in shown
     ]
     fig.update_layout(
         title={"text": "The cell, with the arm at both bases along the cycle"},
@@ -88,10 +95,19 @@ def scene_figure(report: Report) -> go.Figure:
         },
         legend={"itemsizing": "constant"},
         updatemenus=[_play_buttons()],
-        sliders=[_time_slider(times)],
+        sliders=[_time_slider(times, shown)],
         margin={"t": 60, "b": 20},
     )
     return fig
+
+
+def _arm_surface(report: Report, c: Cycle) -> tuple[np.ndarray, np.ndarray]:
+    """The arm's vertices at every sample (m, V, 3) and its triangles: the robot's drawing meshes
+    where it has them, otherwise prisms around its collision capsules."""
+    drawing = report.problem.robot.drawing
+    if drawing is not None and c.drawn_xyz is not None:
+        return c.drawn_xyz, drawing.triangles
+    return capsule_prisms(c.links_xyz, c.radius_m)
 
 
 def _colours(report: Report) -> list[str]:
@@ -146,7 +162,7 @@ def _play_buttons() -> dict[str, Any]:
     }
 
 
-def _time_slider(times: np.ndarray) -> dict[str, Any]:
+def _time_slider(times: np.ndarray, shown: range) -> dict[str, Any]:
     # "afterall" queues the frames a drag asks for: "immediate" interrupts the frame being drawn,
     # and plotly leaves the interrupted animation's promise rejected (a console error)
     now = {"mode": "afterall", "frame": {"duration": 0, "redraw": True}, "transition": {"duration": 0}}

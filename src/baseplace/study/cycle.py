@@ -42,6 +42,9 @@ class Cycle:
         The capsules' radii.
     tool_xyz : ndarray, shape (m, 3)
         The tool point in the world [m].
+    drawn_xyz : ndarray, shape (m, V, 3), or None
+        The vertices of the robot's drawing meshes (:attr:`RobotModel.drawing`) in the world [m];
+        None for a robot without them.
     """
 
     label: str
@@ -56,6 +59,7 @@ class Cycle:
     links_xyz: FloatArray
     radius_m: FloatArray
     tool_xyz: FloatArray
+    drawn_xyz: FloatArray | None = None
 
     def energy_j(self, joint: int) -> float:
         """Work of ``joint``'s drive over the cycle, the trapezoidal integral of |power| [J]
@@ -114,4 +118,13 @@ def cycle(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples: in
         links_xyz=capsule_ends(robot, base, q_all),
         radius_m=np.array(robot.collision.radius),
         tool_xyz=to_world(base, robot.forward_kinematics(q_all).tool_point),
+        drawn_xyz=None
+        if robot.drawing is None
+        else to_world(base, robot.drawing.posed(_body_frames(robot, q_all))),
     )
+
+
+def _body_frames(robot: RobotModel, q: FloatArray) -> FloatArray:
+    """Poses of bodies ``0..n`` in the robot's base frame, shape (m, n + 1, 4, 4)."""
+    frames = robot.forward_kinematics(q).frames
+    return np.concatenate([np.broadcast_to(np.eye(4), (len(q), 1, 4, 4)), frames], axis=1)

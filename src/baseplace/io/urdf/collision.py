@@ -15,13 +15,20 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...kernels.chain import FloatArray
 from ...kernels.spatial import homogeneous, rpy_to_matrix
+from ...model.cell import Solid
 from ...model.collision import bounding_capsule, primitive_capsule
+from ...model.drawing import convex_outline
 from ..meshes import read_mesh
 
 Capsule = tuple[FloatArray, FloatArray, float]
+#: A collision element's surface for drawing: vertices (V, 3) in the capsule's frame, triangles.
+Outline = tuple[FloatArray, NDArray[np.int64]]
+#: Segments around the drawn surface of a cylinder or a sphere.
+OUTLINE_SEGMENTS = 12
 
 
 def resolve_mesh(filename: str, urdf_folder: Path | None) -> Path | None:
@@ -116,10 +123,11 @@ def link_capsules(
     frame: FloatArray,
     urdf_folder: Path | None,
     missing: list[str],
-) -> list[Capsule]:
-    """Capsules of a link's collision elements, in the frame the link sits in at ``frame`` (4, 4).
-    A mesh that cannot be found or read is left out and described in ``missing``."""
-    out: list[Capsule] = []
+) -> list[tuple[Capsule, Outline]]:
+    """Capsules of a link's collision elements, in the frame the link sits in at ``frame`` (4, 4),
+    each with the element's surface for drawing (:func:`primitive_outline`, or a mesh's convex
+    outline). A mesh that cannot be found or read is left out and described in ``missing``."""
+    out: list[tuple[Capsule, Outline]] = []
     for element in elements:
         try:
             if element.kind == "mesh":
@@ -127,12 +135,29 @@ def link_capsules(
                 if path is None:
                     missing.append(f"{link} ({element.filename}: not found)")
                     continue
-                a, b, r = bounding_capsule(mesh_vertices(path, element.values))
+                vertices = mesh_vertices(path, element.values)
+                a, b, r = bounding_capsule(vertices)
+                outline = convex_outline(vertices)
             else:
                 a, b, r = primitive_capsule(element.kind, element.values)
+                outline = primitive_outline(element.kind, element.values)
         except Exception as exc:  # whatever the mesh library raises for a file it cannot read
             missing.append(f"{link} ({element.filename}: {type(exc).__name__}: {exc})")
             continue
         placed = frame @ element.origin
-        out.append((placed[:3, :3] @ a + placed[:3, 3], placed[:3, :3] @ b + placed[:3, 3], r))
+        turn, shift = placed[:3, :3], placed[:3, 3]
+        out.append(((turn @ a + shift, turn @ b + shift, r), (outline[0] @ turn.T + shift, outline[1])))
     return out
+
+
+def primitive_outline(kind: str, values: FloatArray) -> Outline:
+    """The surface of a URDF box (full sizes), cylinder (radius, length) or sphere (radius) about its
+    own origin."""
+    origin = np.zeros(3)
+    if kind == "box":
+        solid = Solid.box("box", values, origin)
+    elif kind == "cylinder":
+        solid = Solid.cylinder("cylinder", float(values[0]), float(values[1]), origin)
+    else:
+        solid = Solid.sphere("sphere", float(values[0]), origin)
+    return solid.surface(OUTLINE_SEGMENTS)

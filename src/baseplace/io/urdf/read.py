@@ -15,10 +15,14 @@ import numpy as np
 from ...kernels.chain import GRAVITY_M_S2, PRISMATIC, REVOLUTE, Chain, FloatArray
 from ...kernels.spatial import homogeneous, rot_x
 from ...model.collision import DEFAULT_LINK_RADIUS_M, Capsules, skeleton
+from ...model.drawing import BodyMeshes, join
 from ...model.robot import RobotModel
 from ..reading import MAX_URDF_FILE_BYTES, FileReadError, read_bounded_text
-from .collision import Capsule, link_capsules
+from .collision import Capsule, Outline, link_capsules
 from .elements import ElementReader, Inertial, Joint, RobotFileError
+
+#: A capsule of a collision element and the element's outline for drawing.
+Piece = tuple[Capsule, Outline]
 
 if TYPE_CHECKING:
     from yourdfpy import Link as UrdfLink
@@ -145,9 +149,10 @@ class _Tree:
                 stack.append((joint.child, at @ joint.origin))
         return found
 
-    def capsules(self, link: str, frame: FloatArray, path_joint: Joint | None) -> list[Capsule]:
-        """Collision capsules of what :meth:`rigid` gathers, in ``frame``'s parent."""
-        out: list[Capsule] = []
+    def capsules(self, link: str, frame: FloatArray, path_joint: Joint | None) -> list[Piece]:
+        """Collision capsules (with their outlines) of what :meth:`rigid` gathers, in ``frame``'s
+        parent."""
+        out: list[Piece] = []
         for name, at in self._rigid_links(link, frame, path_joint):
             elements = self.reader.collisions.get(name, [])
             out += link_capsules(elements, name, at, self.folder, self.missing)
@@ -165,7 +170,7 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree, root: str) -> Ro
     reader = tree.reader
     rotations, translations, types, bodies, names = [], [], [], [], []
     body_links = [root]
-    shapes: list[list[Capsule]] = [tree.capsules(root, np.eye(4), path[0] if path else None)]
+    shapes: list[list[Piece]] = [tree.capsules(root, np.eye(4), path[0] if path else None)]
     limits, velocity, effort = [], [], []
     fixed = np.eye(4)  # current link in the current body's URDF link frame
     turn = np.eye(3)  # Ra of the current body (identity for the base)
@@ -235,21 +240,33 @@ def _model_from_path(name: str, path: list[Joint], tree: _Tree, root: str) -> Ro
         critic_joint=1 if len(names) > 1 else 0,
         source=f"URDF {reader.source}",
         collision=_capsules(chain, shapes, tuple(body_links), tree),
+        drawing=_drawing(shapes, tree),
     )
 
 
-def _turned(capsules: list[Capsule], turn: FloatArray) -> list[Capsule]:
-    """Capsules in a body's URDF link frame, in the body's frame (turned so its joint axis is z)."""
-    return [(turn.T @ a, turn.T @ b, r) for a, b, r in capsules]
+def _turned(pieces: list[Piece], turn: FloatArray) -> list[Piece]:
+    """Capsules and outlines in a body's URDF link frame, in the body's frame (turned so its joint
+    axis is z)."""
+    return [((turn.T @ a, turn.T @ b, r), (v @ turn, t)) for (a, b, r), (v, t) in pieces]
 
 
-def _capsules(chain: Chain, shapes: list[list[Capsule]], names: tuple[str, ...], tree: _Tree) -> Capsules:
+def _drawing(shapes: list[list[Piece]], tree: _Tree) -> BodyMeshes | None:
+    """The bodies' outlines for drawing; None unless every body has its collision geometry (the
+    report then draws the capsules)."""
+    if tree.missing or not all(shapes):
+        return None
+    parts = [(i, v, t) for i, found in enumerate(shapes) for _, (v, t) in found]
+    return join(parts, "the URDF's <collision> elements (meshes as their convex outlines)")
+
+
+def _capsules(chain: Chain, pieces: list[list[Piece]], names: tuple[str, ...], tree: _Tree) -> Capsules:
     """The chain's collision capsules: each body's own, or its skeleton where it has none; one
     warning for the meshes left out, one for the bodies left bare."""
     reader = tree.reader
     if tree.missing:
         more = f" and {len(tree.missing) - 3} more" if len(tree.missing) > 3 else ""
         reader.warn(f"collision meshes left out: {'; '.join(tree.missing[:3])}{more}")
+    shapes = [[capsule for capsule, _ in found] for found in pieces]
     default = skeleton(chain, DEFAULT_LINK_RADIUS_M, names, "")
     body, a, b, radius = [], [], [], []
     bare = []
