@@ -39,8 +39,15 @@ def ur5e() -> study.PlacementProblem:
     return dataclasses.replace(tf.problem, space=space)
 
 
-def test_the_cycle_passes_through_every_task_point(ur5e: study.PlacementProblem) -> None:
-    report = study.build_report(ur5e, "grid")
+@pytest.fixture(scope="module")
+def ur5e_report(ur5e: study.PlacementProblem) -> study.Report:
+    return study.build_report(ur5e, "grid")
+
+
+def test_the_cycle_passes_through_every_task_point(
+    ur5e: study.PlacementProblem, ur5e_report: study.Report
+) -> None:
+    report = ur5e_report
     points = study.task_points(ur5e.task)
     assert len(report.cycles) == 2  # the designer's base is feasible here
     for c in report.cycles:
@@ -50,9 +57,10 @@ def test_the_cycle_passes_through_every_task_point(ur5e: study.PlacementProblem)
         np.testing.assert_allclose(c.tool_xyz[-1], points[-1], atol=1e-6)
 
 
-def test_the_cycle_power_integrates_to_the_evaluations_work(ur5e: study.PlacementProblem) -> None:
-    report = study.build_report(ur5e, "grid")
-    rec = report.recommended
+def test_the_cycle_power_integrates_to_the_evaluations_work(
+    ur5e: study.PlacementProblem, ur5e_report: study.Report
+) -> None:
+    rec = ur5e_report.recommended
     fine = study.cycle(ur5e.robot, ur5e.task, rec, "fine", samples=4001)
     joints = rec.energy_joints
     work = sum(fine.energy_j(j) for j in joints)
