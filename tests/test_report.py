@@ -223,3 +223,31 @@ def test_a_urdf_arm_is_drawn_from_its_collision_geometry_inside_its_capsules() -
         at = drawing.body == body
         pose = frames[0, body]
         np.testing.assert_allclose(posed[at], drawing.vertices[at] @ pose[:3, :3].T + pose[:3, 3], atol=1e-12)
+
+
+def test_the_maps_slider_steps_hold_every_slice(ur5e_report: study.Report) -> None:
+    from baseplace.report.figures import DIGITS, cost_map_figure
+
+    cm = ur5e_report.cost_map
+    assert cm is not None and len(cm.slices) == 4
+    fig = cost_map_figure(ur5e_report)
+    steps = fig.layout.sliders[0].steps
+    assert fig.layout.sliders[0].active == cm.optimum_slice
+    for step, piece in zip(steps, cm.slices, strict=True):
+        z = np.array(step.args[0]["z"][0], dtype=float)  # None (infeasible) becomes NaN
+        expected = np.where(np.isfinite(piece.cost), piece.cost, np.nan).T
+        np.testing.assert_allclose(z, expected, rtol=10.0 ** (1 - DIGITS), equal_nan=True)
+        assert piece.label in step.args[1]["title.text"] and step.label == piece.label
+
+
+def test_open_hands_the_page_to_the_web_browser(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    opened: list[str] = []
+    monkeypatch.setattr("webbrowser.open", lambda url: opened.append(url) or True)
+    task = tmp_path / "line.yaml"
+    task.write_text(
+        "robot: paper-arm\nmoves:\n  - {start: [1.2, 0.8, 0.6], goal: [1.4, -0.6, 1.2], duration: 1.0}\n"
+        "human: [0, 0, 0]\nsearch: {x: '-1:0.5:1', y: '-1:0.5:1', z: 0}\n"
+    )
+    out = tmp_path / "r"
+    assert main(["report", str(task), "--out", str(out), "--quiet", "--open"]) == 0
+    assert opened == [(out / "report.html").resolve().as_uri()]

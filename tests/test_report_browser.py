@@ -114,6 +114,7 @@ def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path,
 
     scene = page.locator("#cell-3d")
     before_x, before_png = _arm_x(page), scene.screenshot()
+    page.locator("#cell-3d .slider-rail-touch-rect").scroll_into_view_if_needed()  # clicks are in the view
     rail = page.locator("#cell-3d .slider-rail-touch-rect").bounding_box()
     assert rail is not None
     page.mouse.click(rail["x"] + 0.7 * rail["width"], rail["y"] + rail["height"] / 2)
