@@ -217,7 +217,7 @@ def test_a_urdf_arm_is_drawn_from_its_collision_geometry_inside_its_capsules() -
         assert inside.max() <= 1e-9, f"body {body}: a drawn vertex {inside.max():.3g} m outside its capsules"
     # posed at the bodies' frames: a rigid motion of each body's vertices
     q = np.array([[0.3, -1.2, 1.0, -0.4, 0.8, 0.1]])
-    frames = np.concatenate([np.eye(4)[None, None], robot.forward_kinematics(q).frames], axis=1)
+    frames = np.concatenate([np.eye(4)[None, None], robot.forward_kinematics(q).frames], axis=1)  # body 0
     posed = drawing.posed(frames)[0]
     for body in np.unique(drawing.body):
         at = drawing.body == body

@@ -10,7 +10,7 @@ import numpy as np
 from ..evaluation import Evaluation
 from ..model.robot import RobotModel
 from ..model.task import Task
-from .figure_data import along_moves, capsule_ends, to_world
+from .figure_data import along_moves, body_frames, capsule_ends, to_world
 from .problem import FloatArray
 
 #: Samples per move of a cycle, and the most over a whole cycle (a task of many moves gets fewer
@@ -120,11 +120,5 @@ def cycle(robot: RobotModel, task: Task, ev: Evaluation, label: str, samples: in
         tool_xyz=to_world(base, robot.forward_kinematics(q_all).tool_point),
         drawn_xyz=None
         if robot.drawing is None
-        else to_world(base, robot.drawing.posed(_body_frames(robot, q_all))),
+        else to_world(base, robot.drawing.posed(body_frames(robot, q_all))),
     )
-
-
-def _body_frames(robot: RobotModel, q: FloatArray) -> FloatArray:
-    """Poses of bodies ``0..n`` in the robot's base frame, shape (m, n + 1, 4, 4)."""
-    frames = robot.forward_kinematics(q).frames
-    return np.concatenate([np.broadcast_to(np.eye(4), (len(q), 1, 4, 4)), frames], axis=1)

@@ -112,14 +112,19 @@ def capsule_ends(robot: RobotModel, base: FloatArray, q: FloatArray) -> FloatArr
     """Both ends of every collision capsule's segment in the world, shape (m, C, 2, 3), for
     joint positions ``q`` (m, n) at a base ``(x, y, z[, yaw])``."""
     caps = robot.collision
-    frames = robot.forward_kinematics(q).frames
-    frames = np.concatenate([np.broadcast_to(np.eye(4), (len(q), 1, 4, 4)), frames], axis=1)  # body 0
-    body = frames[:, caps.body]
+    body = body_frames(robot, q)[:, caps.body]
     r, t = body[..., :3, :3], body[..., :3, 3]
     ends = np.stack(
         [np.einsum("mcij,cj->mci", r, caps.a) + t, np.einsum("mcij,cj->mci", r, caps.b) + t], axis=2
     )
     return to_world(base, ends)
+
+
+def body_frames(robot: RobotModel, q: FloatArray) -> FloatArray:
+    """Poses of bodies ``0..n`` (0: the base) in the robot's base frame, shape (m, n + 1, 4, 4),
+    for joint positions ``q`` (m, n)."""
+    frames = robot.forward_kinematics(q).frames
+    return np.concatenate([np.broadcast_to(np.eye(4), (len(q), 1, 4, 4)), frames], axis=1)
 
 
 def along_moves(
