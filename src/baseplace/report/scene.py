@@ -56,7 +56,7 @@ def scene_figure(report: Report) -> go.Figure:
             hovertemplate="%{text}: (%{x:.3f}, %{y:.3f}, %{z:.3f}) m<extra></extra>",
         )
     )
-    moving = []
+    moving: list[np.ndarray] = []  # each arm's vertices (m, V, 3) along the cycle
     for c, colour in zip(report.cycles, _colours(report), strict=True):
         fig.add_trace(
             go.Scatter3d(
@@ -70,16 +70,16 @@ def scene_figure(report: Report) -> go.Figure:
             )
         )
         vertices, triangles = _arm_surface(report, c)
-        moving.append((c, vertices.astype(np.float32)))
+        moving.append(vertices.astype(np.float32))  # a page of float32 halves the frames' size
         fig.add_trace(_mesh(vertices[0], triangles, colour, 1.0, f"{c.label}: arm"))
     arms = [len(fig.data) - 2 * len(moving) + 2 * i + 1 for i in range(len(moving))]  # path, arm, ...
     times = report.cycles[0].time_s
-    values = len(times) * sum(v.shape[1] * 3 for _, v in moving)
+    values = len(times) * sum(v.shape[1] * 3 for v in moving)
     shown = range(0, len(times), max(1, math.ceil(values / MAX_FRAME_VALUES)))
     fig.frames = [
         go.Frame(
             name=str(k),
-            data=[go.Mesh3d(x=v[k, :, 0], y=v[k, :, 1], z=v[k, :, 2]) for _, v in moving],
+            data=[go.Mesh3d(x=v[k, :, 0], y=v[k, :, 1], z=v[k, :, 2]) for v in moving],
             traces=arms,
         )
         for k in shown
