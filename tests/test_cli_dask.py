@@ -72,6 +72,17 @@ def test_map_on_a_local_cluster_equals_the_local_map(
         np.testing.assert_array_equal(b[name], a[name], err_msg=name)
 
 
+def test_report_on_a_scheduler_equals_the_local_report(
+    coarse: Path, scheduler: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    for where, extra in (("here", []), ("there", ["--dask", scheduler])):
+        run_json(capsys, "report", str(coarse), "--budget", "50", "--out", str(tmp_path / where), *extra)
+    here, there = (json.loads((tmp_path / w / "report.json").read_text()) for w in ("here", "there"))
+    # auto's "why" quotes the rate it measured: a timing, as wall_s is
+    assert without(there, "wall_s", "why", "file") == without(here, "wall_s", "why", "file")
+    assert here["cost_map"] is not None
+
+
 def test_grid_search_and_compare_on_a_scheduler_equal_the_local_run(
     coarse: Path, scheduler: str, capsys: pytest.CaptureFixture[str]
 ) -> None:

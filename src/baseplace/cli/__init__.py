@@ -255,6 +255,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--open", action="store_true", help="open the page in the web browser")
     max_exhaustive_option(p)
     max_grid_option(p)
+    dask_option(p)
     criterion_options(p)
 
     sub.add_parser("robots", parents=[common], help="list the built-in robots")

@@ -43,15 +43,17 @@ def report_and_print(
     # the exhaustive passes stream into OUT/report.sweep: run again after a stop, they resume
     store = out / "report.sweep"
     progress = make_progress(args, f"report: {study.method_label(method, criterion)} and the map")
-    report = study.build_report(
-        problem,
-        method,
-        criterion,
-        **search_settings(args, tf),
-        max_grid=args.max_grid,
-        progress=progress,
-        store=store,
-    )
+    with study.connect(getattr(args, "dask", None)) as remote:  # the exhaustive pass's chunks
+        report = study.build_report(
+            problem,
+            method,
+            criterion,
+            **search_settings(args, tf),
+            max_grid=args.max_grid,
+            progress=progress,
+            remote=remote,
+            store=store,
+        )
     progress.done()
     from ...report import report_document, write_report  # plotly loads only for a report
 
