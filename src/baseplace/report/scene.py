@@ -23,6 +23,9 @@ FRAME_MS = 40
 #: The most vertex coordinates the frames hold in all (a robot drawn from meshes gets every
 #: second sample or fewer, so that the page stays a few MB).
 MAX_FRAME_VALUES = 400_000
+#: Ticks per axis of the 3-D view: plotly turns each label into triangles on the CPU (a one-line
+#: scene opened in 1.20 s with its default ticks, 1.07 s with 5 per axis, 0.90 s with no axes).
+AXIS_TICKS = 5
 
 
 def scene_figure(report: Report) -> go.Figure:
@@ -89,9 +92,7 @@ def scene_figure(report: Report) -> go.Figure:
         height=720,
         scene={
             "aspectmode": "data",
-            "xaxis": {"title": {"text": "x [m]"}},
-            "yaxis": {"title": {"text": "y [m]"}},
-            "zaxis": {"title": {"text": "z [m]"}},
+            **{f"{a}axis": {"title": {"text": f"{a} [m]"}, "nticks": AXIS_TICKS} for a in "xyz"},
         },
         legend={"itemsizing": "constant"},
         updatemenus=[_play_buttons()],
