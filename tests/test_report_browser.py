@@ -7,6 +7,7 @@ console error, an arm that moves with the time slider and a screenshot that is n
 from __future__ import annotations
 
 import io
+import json
 import shutil
 import time
 from collections.abc import Iterator
@@ -101,7 +102,8 @@ def _picture(png: bytes) -> np.ndarray[Any, Any]:
 
 @pytest.mark.parametrize("example", ["example3_cell.yaml", "ur5 URDF"])
 def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path, example: str) -> None:
-    page, errors, _ = _open(browser, _report(tmp_path, example))
+    page_file = _report(tmp_path, example)
+    page, errors, _ = _open(browser, page_file)
     for plot in PLOT_IDS:
         box = page.locator(f"#{plot}").bounding_box()
         assert box is not None and box["width"] > 100 and box["height"] > 100, plot
@@ -111,6 +113,11 @@ def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path,
     canvas = page.locator("#cell-3d canvas").first.bounding_box()
     assert canvas is not None and canvas["width"] > 100
     assert "Recommended base" in page.inner_text("#recommendation")
+    best = json.loads(page_file.with_name("report.json").read_text())["best"]
+    if "clearance_m" in best:  # a cell: the page says how near the recommended cycle comes, and to what
+        assert f"{100 * best['clearance_m']:.1f} cm: {best['nearest']}" in page.inner_text("#clearance")
+    else:
+        assert page.locator("#clearance").count() == 0
 
     scene = page.locator("#cell-3d")
     before_x, before_png = _arm_x(page), scene.screenshot()

@@ -163,7 +163,21 @@ def _summary(report: Report) -> str:
         f"{100 - 100 * LIMIT_SHARE:.0f}% of its rating, no distant base of nearly the same cost, and the "
         "answer is the exhaustive optimum.</p>"
     )
-    return headline + "<h2>At the recommended base</h2>" + peaks + warnings
+    return headline + "<h2>At the recommended base</h2>" + peaks + _clearance(report) + warnings
+
+
+def _clearance(report: Report) -> str:
+    """The cycle's closest approach to the cell at the recommended base ("" without a cell)."""
+    rec = report.recommended
+    if not rec.geometry_names or not math.isfinite(float(rec.clearance_m[0])):
+        return ""
+    bound = "at least " if rec.clearance_at_least[0] else ""
+    where = rec.contact_text(0, "to")
+    return (
+        f'<p id="clearance">Closest approach along the cycle: {bound}{100 * float(rec.clearance_m[0]):.1f} cm'
+        + (f": {html.escape(where)}" if where else "")
+        + ".</p>"
+    )
 
 
 def _share_row(label: str, peak: np.ndarray, share: np.ndarray) -> str:
