@@ -265,7 +265,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="FILE", help="URDF file to write (default: stdout)")
 
     sub.add_parser(
-        "demo", parents=[common], help="compare on the paper's Example 3 and draw its figures (out/demo)"
+        "demo",
+        parents=[common],
+        help="compare on the paper's Example 3, its figures and its report (out/demo)",
     )
     return parser
 
