@@ -34,8 +34,9 @@ lint: $(STAMP)
 # browser of its own; installed here when the machine has none (as root, or with sudo).
 browser:
 	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; elif command -v sudo >/dev/null 2>&1; then SUDO=sudo; \
+	  else echo "the browser tests need Debian's chromium: run 'apt-get install chromium' as root" >&2; exit 2; fi; \
 	  echo "installing Debian's chromium for the browser tests"; \
-	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium >/dev/null; }
 
 test: lint browser
