@@ -251,3 +251,31 @@ def test_open_hands_the_page_to_the_web_browser(tmp_path: Path, monkeypatch: pyt
     out = tmp_path / "r"
     assert main(["report", str(task), "--out", str(out), "--quiet", "--open"]) == 0
     assert opened == [(out / "report.html").resolve().as_uri()]
+
+
+def test_a_report_stopped_in_its_exhaustive_pass_resumes_to_the_same_report(tmp_path: Path) -> None:
+    # 201 x 101 bases: the exhaustive pass takes two steps, the first one stored before the stop
+    problem = bp.PlacementProblem(
+        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0}), human=[0, 0, 0]
+    )
+    step = study.sweep_chunk(ARM, TASK)
+
+    def stop_in_the_second_step(done: int, total: int, note: str) -> None:
+        if note == "bases evaluated" and done > step:  # the first step is on disk
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.build_report(
+            problem, "random", budget=20, progress=stop_in_the_second_step, store=tmp_path / "s"
+        )
+    notes: list[str] = []
+    resumed = study.build_report(
+        problem, "random", budget=20, progress=lambda d, t, n: notes.append(n), store=tmp_path / "s"
+    )
+    assert notes.count("bases evaluated (resumed)") == 1
+    whole = study.build_report(problem, "random", budget=20)
+    assert resumed.cost_map is not None and whole.cost_map is not None
+    np.testing.assert_array_equal(resumed.cost_map.slices[0].cost, whole.cost_map.slices[0].cost)
+    np.testing.assert_array_equal(resumed.cost_map.slices[0].reason, whole.cost_map.slices[0].reason)
+    np.testing.assert_array_equal(resumed.recommended.bases, whole.recommended.bases)
+    assert resumed.warnings == whole.warnings
