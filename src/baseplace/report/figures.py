@@ -60,7 +60,9 @@ def cost_map_figure(report: Report) -> go.Figure:
 
     def planes(k: int) -> list[np.ndarray]:
         s = cm.slices[k]
-        return [_missing(s.cost).T] + [np.where(s.reason.T == code, 1.0, np.nan) for code in codes]
+        # float32: the page carries half the bytes, and a cost shown to 5 digits loses nothing
+        planes = [_missing(s.cost).T] + [np.where(s.reason.T == code, 1.0, np.nan) for code in codes]
+        return [p.astype(np.float32) for p in planes]
 
     shown = planes(cm.optimum_slice)
     fig = go.Figure()
