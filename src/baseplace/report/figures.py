@@ -40,10 +40,12 @@ def _missing(values: np.ndarray) -> np.ndarray:
 def _rounded_list(values: np.ndarray) -> Any:
     """Nested lists rounded to :data:`DIGITS` significant digits, None for NaN: the data of a
     slider step, which plotly stores as plain JSON."""
-    flat = values.ravel()
+    flat = values.ravel().astype(np.float64)
     finite = np.isfinite(flat)
-    out = np.full(flat.shape, None, dtype=object)
-    out[finite] = [float(f"{v:.{DIGITS}g}") for v in flat[finite]]
+    magnitude = np.floor(np.log10(np.abs(np.where(finite & (flat != 0), flat, 1.0))))
+    scale = 10.0 ** (DIGITS - 1 - magnitude)
+    out = (np.round(flat * scale) / scale).astype(object)
+    out[~finite] = None
     return out.reshape(values.shape).tolist()
 
 
