@@ -9,30 +9,73 @@ Times one ``ik.solve`` call on 10,000 tool poses (FK of random joints in [-pi, p
   solver recognised the same way;
 
 and prints the best of ``--repeat`` runs per pose, with the ratio to the built-in. The recognised
-solvers add two 4x4 products per pose and a wrap of the angles to the closed form. Prints only;
-asserts nothing. Run ``python benchmarks/bench_ik.py``.
+solvers add two 4x4 products per pose and a wrap of the angles to the closed form.
+
+Then the numeric IK of the arms of ``example-robot-data`` that have no closed form: ``--numeric``
+poses each (FK of random joints inside the limits, so every pose is reachable), solved on every
+configuration in one batched call; it prints the time per pose (the best of ``--repeat``) and the
+share of poses with at least one solution. ``tests/test_ik_suite.py`` checks those solutions
+against Pinocchio. Prints only; asserts nothing. Run ``python benchmarks/bench_ik.py``.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+import warnings
 from importlib.metadata import distribution
 from pathlib import Path
 
 import numpy as np
 
-from baseplace import load_robot
-from baseplace.io.urdf import load_urdf, parse_urdf, urdf_from_model
+from baseplace import RobotModel, load_robot
+from baseplace.io.urdf import RobotFileWarning, load_urdf, parse_urdf, urdf_from_model
 from baseplace.kernels.chain import Chain
 from baseplace.kernels.kinematics import forward_kinematics
 from baseplace.model.ik import IKSolver
 from baseplace.model.ik_recognise import recognise_closed_form
 
+#: Arms of example-robot-data solved numerically: (URDF, tip link); the same as in the IK suite
+NUMERIC_ARMS = {
+    "so100 (5 joints)": ("so_arm_description/urdf/so100.urdf", None),
+    "z1 (6)": ("z1_description/urdf/z1.urdf", "link06"),
+    "tiago arm (7)": ("tiago_description/robots/tiago_no_hand.urdf", "arm_tool_link"),
+    "panda (7)": ("panda_description/urdf/panda.urdf", "panda_link8"),
+    "xarm7 (7)": ("xarm_description/urdf/xarm7.urdf", None),
+    "pr2 arm (7)": ("pr2_description/urdf/pr2.urdf", "r_gripper_tool_frame"),
+}
+
+
+def _robot_data(relative: str) -> Path:
+    share = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data")
+    return Path(str(share)) / "robots" / relative
+
 
 def _ros_ur5() -> Path:
-    share = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data")
-    return Path(str(share)) / "robots" / "ur_description" / "urdf" / "ur5_robot.urdf"
+    return _robot_data("ur_description/urdf/ur5_robot.urdf")
+
+
+def numeric(poses: int, repeat: int) -> None:
+    """Time per pose and solved share of the numeric IK on :data:`NUMERIC_ARMS`."""
+    print(f"\nnumeric IK, {poses} reachable poses each, every configuration")
+    print(f"{'arm':<18}{'configurations':>15}{'ms/pose':>10}{'solved':>9}")
+    for name, (relative, tip) in NUMERIC_ARMS.items():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RobotFileWarning)
+            robot: RobotModel = load_urdf(_robot_data(relative), tip=tip)
+        low, high = robot.position_limits.T
+        rng = np.random.default_rng(0)
+        q = rng.uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), (poses, robot.n_joints))
+        targets = robot.forward_kinematics(q).tool
+        robot.inverse_kinematics(targets[:4])  # compiles, loads caches
+        best, solved = np.inf, 0.0
+        for _ in range(repeat):
+            start = time.perf_counter()
+            result = robot.inverse_kinematics(targets)
+            best = min(best, time.perf_counter() - start)
+            solved = float(result.feasible.any(axis=-1).mean())
+        labels = len(robot.ik.labels)
+        print(f"{name:<18}{labels:>15}{best / poses * 1e3:>10.3f}{solved:>9.3f}")
 
 
 def _recognised(chain: Chain) -> IKSolver:
@@ -55,6 +98,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--poses", type=int, default=10_000)
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--numeric", type=int, default=1_000, help="poses per numeric arm")
     args = parser.parse_args()
 
     builtin = load_robot("ur5e")
@@ -76,6 +120,7 @@ def main() -> None:
         reference = reference or per_pose
         _, reason = solver.solve(chain, targets)
         print(f"{name:<16}{per_pose:>10.2f}{per_pose / reference:>8.2f}{(reason == 0).mean():>10.3f}")
+    numeric(args.numeric, args.repeat)
 
 
 if __name__ == "__main__":

@@ -156,9 +156,37 @@ def test_a_redundant_arms_configurations_are_the_same_at_neighbouring_bases() ->
     )
     space = SearchSpace.from_ranges({"x": "0.02:0.01:0.14", "y": 0.0, "z": 0.0})
     maps = study.cost_maps(study.PlacementProblem(panda, task, space, bp.Criterion("energy")))
-    energy = maps.energy_j[:, :, 0, 0]  # (configurations, bases)
+    # the held angles' configurations; the set with joint 3 free is the fallback for poses no
+    # held angle reaches, and its self-motion drifts from base to base (the README says so)
+    held = [c for c, label in enumerate(panda.ik.labels) if "free" not in label]
+    energy = maps.energy_j[held, :, 0, 0]  # (configurations, bases)
     assert maps.feasible.any(axis=0).all()
     step = np.abs(np.diff(energy, axis=1)) / np.minimum(energy[:, 1:], energy[:, :-1])
     neighbours = np.isfinite(step)
     assert neighbours.sum() >= 20  # several configurations along most of the line
     assert step[neighbours].max() < 0.05
+
+
+def test_a_held_joint_and_the_bounds_do_not_stall_the_numeric_solver() -> None:
+    """The Panda with joint 3 held at 0 (a redundant arm's held self-motion), from random starts
+    inside the limits: a step that gave the held joint (or a joint at its bound) motion and then
+    clipped it would stall most starts (3.5% converged within 40 iterations that way); the
+    solver leaves such joints out of the step. Every converged start reaches the pose by
+    Pinocchio's kinematics, inside the limits, with joint 3 still at 0."""
+    from baseplace.kernels.ik_levenberg import solve_from_starts
+
+    _, panda, reference, _ = next(r for r in ROBOTS if r[0] == "panda")
+    held = panda.position_limits.copy()
+    held[2] = 0.0
+    rng = np.random.default_rng(3)
+    q_true = rng.uniform(held[:, 0], held[:, 1], size=(100, 7))
+    targets = reference.tool(q_true)
+    starts = rng.uniform(held[:, 0], held[:, 1], size=(100, 32, 7))
+    q, converged = solve_from_starts(panda.chain, targets, starts, held, max_iterations=40)
+    assert converged.mean() > 0.15, f"{converged.mean():.3f} of the starts converged"
+    assert converged.any(axis=1).mean() >= 0.95
+    solutions = q[converged]
+    expected = np.broadcast_to(targets[:, None], (100, 32, 4, 4))[converged]
+    assert np.abs(reference.tool(solutions) - expected).max() < 1e-9
+    assert np.all(solutions[:, 2] == 0.0)
+    assert np.all((solutions >= held[:, 0]) & (solutions <= held[:, 1]))

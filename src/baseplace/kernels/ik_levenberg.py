@@ -27,6 +27,14 @@ from .compiled import serial_and_parallel, spread
 TOLERANCE = 1e-10
 #: Largest change of any joint in one step [rad or m]: farther steps overshoot.
 MAX_STEP = 0.5
+#: Times a step is solved again with the joints it would push through a bound left out.
+ACTIVE_SET_PASSES = 3
+#: Every this many iterations a start must have halved its error (or be within
+#: :data:`STALL_ERROR`), or it is given up: a start that has fallen into a local minimum against
+#: the limits creeps on for its whole iteration budget otherwise (on the Panda it cut the time
+#: per start threefold and kept 9 in 10 of the converging ones).
+STALL_ITERATIONS = 10
+STALL_ERROR = 1e-4
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"contract"})
@@ -120,15 +128,20 @@ def rotation_vector(m: FloatArray, out: FloatArray) -> None:
 
 @numba.njit(cache=True, nogil=True)
 def tool_error(
-    target_r: FloatArray, target_p: FloatArray, rows: int, rot: FloatArray, pos: FloatArray, err: FloatArray
+    target_r: FloatArray,
+    target_p: FloatArray,
+    rows: int,
+    rot: FloatArray,
+    pos: FloatArray,
+    err: FloatArray,
+    m: FloatArray,
 ) -> float:
     """The error ``err`` (rows,) of a tool pose against a target and its norm: 3 rows for a point,
-    6 for a pose."""
+    6 for a pose (``m`` (3, 3) is workspace)."""
     for a in range(3):
         err[a] = target_p[a] - pos[a]
     if rows == 6:
-        m = np.empty((3, 3))  # target . tool^T
-        for a in range(3):
+        for a in range(3):  # m = target . tool^T
             for b in range(3):
                 m[a, b] = target_r[a, 0] * rot[b, 0] + target_r[a, 1] * rot[b, 1] + target_r[a, 2] * rot[b, 2]
         rotation_vector(m, err[3:6])
@@ -139,16 +152,27 @@ def tool_error(
 
 
 @numba.njit(cache=True, nogil=True)
-def damped_step(jac: FloatArray, err: FloatArray, rows: int, damping: float, step: FloatArray) -> None:
-    """``step = J^T (J J^T + damping I)^-1 err`` with the first ``rows`` rows of ``jac``, by a
-    Cholesky factorisation of the rows x rows system (at most 6 x 6), for any number of joints."""
+def damped_step(
+    jac: FloatArray,
+    err: FloatArray,
+    rows: int,
+    damping: float,
+    step: FloatArray,
+    free: NDArray[np.bool_],
+    a: FloatArray,
+    y: FloatArray,
+) -> None:
+    """``step = J^T (J J^T + damping I)^-1 err`` with the first ``rows`` rows of ``jac`` and only
+    the columns of the ``free`` joints (the others get no step), by a Cholesky factorisation of
+    the rows x rows system (at most 6 x 6), for any number of joints (``a`` (6, 6) and ``y`` (6,)
+    are workspace)."""
     n = jac.shape[1]
-    a = np.empty((rows, rows))
     for i in range(rows):
         for j in range(i + 1):
             s = 0.0
             for k in range(n):
-                s += jac[i, k] * jac[j, k]
+                if free[k]:
+                    s += jac[i, k] * jac[j, k]
             a[i, j] = s
         a[i, i] += damping
     for j in range(rows):  # Cholesky, lower triangle in place
@@ -161,7 +185,6 @@ def damped_step(jac: FloatArray, err: FloatArray, rows: int, damping: float, ste
             for k in range(j):
                 s -= a[i, k] * a[j, k]
             a[i, j] = s / a[j, j]
-    y = np.empty(rows)
     for i in range(rows):
         s = err[i]
         for k in range(i):
@@ -174,9 +197,70 @@ def damped_step(jac: FloatArray, err: FloatArray, rows: int, damping: float, ste
         y[i] = s / a[i, i]
     for k in range(n):
         s = 0.0
-        for i in range(rows):
-            s += jac[i, k] * y[i]
+        if free[k]:
+            for i in range(rows):
+                s += jac[i, k] * y[i]
         step[k] = s
+
+
+@numba.njit(cache=True, nogil=True)
+def bounded_step(
+    q: FloatArray,
+    low: FloatArray,
+    high: FloatArray,
+    jac: FloatArray,
+    err: FloatArray,
+    rows: int,
+    damping: float,
+    step: FloatArray,
+    free: NDArray[np.bool_],
+    a: FloatArray,
+    y: FloatArray,
+) -> None:
+    """The damped step of the joints that can move: a held joint (``low == high``) and a joint at
+    a bound that the step would push beyond it are left out of the system, and the step solved
+    again without them. Clipping such a joint after the step instead would throw away the part
+    of the motion the solve gave it, and the rest would no longer reduce the error: on a Panda
+    with joint 3 held, random starts then converged 3.5% of the time in 40 iterations, against
+    27% this way."""
+    n = q.shape[0]
+    for k in range(n):
+        free[k] = low[k] < high[k]
+    for _ in range(ACTIVE_SET_PASSES):
+        damped_step(jac, err, rows, damping, step, free, a, y)
+        blocked = False
+        for k in range(n):
+            if free[k] and ((q[k] <= low[k] and step[k] < 0.0) or (q[k] >= high[k] and step[k] > 0.0)):
+                free[k] = False
+                blocked = True
+        if not blocked:
+            return
+
+
+@numba.njit(cache=True, nogil=True)
+def workspace(n: int) -> tuple[np.ndarray, ...]:
+    """The scratch arrays of :func:`refine` for an n-joint chain, made once and reused for every
+    start (allocations inside the iteration cost as much as the kinematics): tool rotation and
+    position, Jacobian and error, each twice (current and trial), the step, the trial joints, the
+    joint axes, and the workspaces of :func:`tool_error` and :func:`bounded_step` (the last one,
+    the free joints)."""
+    return (
+        np.empty((3, 3)),
+        np.empty(3),
+        np.empty((6, n)),
+        np.empty(6),
+        np.empty((3, 3)),
+        np.empty(3),
+        np.empty((6, n)),
+        np.empty(6),
+        np.empty(n),
+        np.empty(n),
+        np.empty((n, 6)),
+        np.empty((3, 3)),
+        np.empty((6, 6)),
+        np.empty(6),
+        np.empty(n, dtype=np.bool_),
+    )
 
 
 @numba.njit(cache=True, nogil=True)
@@ -189,23 +273,27 @@ def refine(
     high: FloatArray,
     arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
     max_iterations: int,
+    work: tuple[np.ndarray, ...],
 ) -> bool:
     """Levenberg–Marquardt from ``q`` (n,), refined in place inside ``[low, high]``; True when
-    the error ends below :data:`TOLERANCE`."""
+    the error ends below :data:`TOLERANCE`. ``work`` is :func:`workspace`."""
     offset, place_r, place_p, prismatic, tool_r, tool_p = arrays
+    rot, pos, jac, err, new_rot, new_pos, new_jac, new_err, step, trial, axes, m, a, y, free = work
     n = q.shape[0]
     for k in range(n):  # a start outside the limits is moved inside first
         q[k] = min(max(q[k], low[k]), high[k])
-    rot, pos, jac, err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
-    new_rot, new_pos, new_jac, new_err = np.empty((3, 3)), np.empty(3), np.empty((6, n)), np.empty(6)
-    step, trial, axes = np.empty(n), np.empty(n), np.empty((n, 6))
     tool_and_jacobian(q, offset, place_r, place_p, prismatic, tool_r, tool_p, rot, pos, jac, axes)
-    error = tool_error(target_r, target_p, rows, rot, pos, err)
+    error = tool_error(target_r, target_p, rows, rot, pos, err, m)
     damping = 1e-6
-    for _ in range(max_iterations):
+    checkpoint = error
+    for iteration in range(max_iterations):
         if error < TOLERANCE:
             return True
-        damped_step(jac, err, rows, damping, step)
+        if iteration > 0 and iteration % STALL_ITERATIONS == 0:
+            if error > 0.5 * checkpoint and error > STALL_ERROR:
+                break
+            checkpoint = error
+        bounded_step(q, low, high, jac, err, rows, damping, step, free, a, y)
         largest = 0.0
         for k in range(n):
             largest = max(largest, abs(step[k]))
@@ -215,7 +303,7 @@ def refine(
         tool_and_jacobian(
             trial, offset, place_r, place_p, prismatic, tool_r, tool_p, new_rot, new_pos, new_jac, axes
         )
-        trial_error = tool_error(target_r, target_p, rows, new_rot, new_pos, new_err)
+        trial_error = tool_error(target_r, target_p, rows, new_rot, new_pos, new_err, m)
         if trial_error < error:
             q[:] = trial
             rot, new_rot = new_rot, rot
@@ -251,13 +339,14 @@ def _refine_all(
         for a in range(3):
             distance += (targets_p[t, a] - origin[a]) ** 2
         out_of_reach = math.sqrt(distance) > reach
+        work = workspace(starts.shape[2])
         for s in range(starts.shape[1]):
             q[t, s] = starts[t, s]
             converged[t, s] = False
             if out_of_reach or not np.all(np.isfinite(starts[t, s])):
                 continue
             converged[t, s] = refine(
-                q[t, s], targets_r[t], targets_p[t], rows, low, high, arrays, max_iterations
+                q[t, s], targets_r[t], targets_p[t], rows, low, high, arrays, max_iterations, work
             )
 
 
