@@ -23,6 +23,7 @@ from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piec
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
+from .kernels.short_axes import all_along, any_along, largest, smallest
 from .kernels.spatial import in_base_frames, wrap_angle
 from .kernels.symmetry import turns_about_base_vertical, yaw_sources
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
@@ -222,7 +223,7 @@ class _Setup:
 
         rate_factor = peak_rate_factor(task.profile)
         durations = np.array([m.duration_s for m in task.moves])
-        peak_rate = (np.abs(delta) * rate_factor / durations[None, :, None, None]).max(axis=1)
+        peak_rate = largest(np.abs(delta) * rate_factor / durations[None, :, None, None], axis=1)
 
         # the dynamics of a base that differs from an earlier one of the chunk by its yaw alone
         # are that one's (exact symmetry): computed once, shared
@@ -243,9 +244,10 @@ class _Setup:
         # rated limits, in checking order, after reach and position ranges
         speed_ratio = peak_rate / robot.velocity_limits
         torque_ratio = peak / robot.torque_limits
+        speed_excess, torque_excess = largest(speed_ratio), largest(torque_ratio)  # (N, k)
         for failed, code in (
-            (speed_ratio.max(-1) > 1, _VELOCITY_LIMIT),
-            (torque_ratio.max(-1) > 1, _TORQUE_LIMIT),
+            (speed_excess > 1, _VELOCITY_LIMIT),
+            (torque_excess > 1, _TORQUE_LIMIT),
             # every criterion, not only the one searched: feasibility must not depend on it
             (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), _NOT_FINITE),
         ):
@@ -253,7 +255,7 @@ class _Setup:
         masked = np.where(reason == _FEASIBLE, cost, np.inf)
         contacts = self._check_cycles(bases, q_start, delta, reason, masked)
         contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
-        choice, any_ok = _choose_configuration(masked, reason, speed_ratio, torque_ratio)
+        choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
         rows = np.arange(n_bases)
 
         base_reason = reason[rows, choice]
@@ -345,7 +347,8 @@ class _Setup:
         """Per-move signed work (N, M, k, n), and over the cycle the per-joint energy, absolute
         work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n); NaN for a
         configuration with no IK solution at some point, whose dynamics are skipped."""
-        solved = np.isfinite(q_start).all(axis=(1, 3)) & np.isfinite(q_goal).all(axis=(1, 3))  # (N, k)
+        ends_known = all_along(np.isfinite(q_start), 3) & all_along(np.isfinite(q_goal), 3)  # (N, M, k)
+        solved = all_along(ends_known, 1)  # (N, k)
         if solved.all():
             return self._solved_criteria(q_start, q_goal)
         base, config = np.nonzero(solved)
@@ -397,7 +400,7 @@ class _Setup:
             joint_energy = cycle_absolute
         else:
             joint_energy = np.abs(signed).sum(axis=1)
-        return signed, joint_energy, cycle_absolute, peak.max(axis=1)
+        return signed, joint_energy, cycle_absolute, largest(peak, axis=1)
 
     def _ik(self, bases: FloatArray) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int64]]:
         """Joint positions at every move's start and goal per configuration (N, 2M, k, n), a reason
@@ -427,36 +430,37 @@ class _Setup:
         # a configuration fails at its most basic failure over the cycle's points: a point out of
         # reach is reported as such even if another point only breaks a joint's range
         failed = reasons != _FEASIBLE
-        first_failure = np.where(failed, reasons, np.iinfo(np.int64).max).min(axis=1)
-        reason = np.where(failed.any(axis=1), first_failure, _FEASIBLE)
+        first_failure = smallest(np.where(failed, reasons, np.iinfo(np.int64).max), axis=1)
+        reason = np.where(any_along(failed, axis=1), first_failure, _FEASIBLE)
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
         low, high = robot.position_limits[:, 0], robot.position_limits[:, 1]
         with np.errstate(invalid="ignore"):
-            outside = ((q < low - 1e-9) | (q > high + 1e-9)).any(axis=1)  # (N, k, n)
-        range_joint = np.where(outside.any(axis=-1), np.argmax(outside, axis=-1), -1)
+            outside = any_along((q < low - 1e-9) | (q > high + 1e-9), axis=1)  # (N, k, n)
+        range_joint = np.where(any_along(outside), np.argmax(outside, axis=-1), -1)
         return q, reason.astype(np.int64), range_joint
 
 
 def _choose_configuration(
     masked_cost: FloatArray,
     reason: NDArray[np.int64],
-    speed_ratio: FloatArray,
-    torque_ratio: FloatArray,
+    speed_excess: FloatArray,
+    torque_excess: FloatArray,
 ) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
-    """The configuration kept at each base (N,), and whether any is feasible (N,).
+    """The configuration kept at each base (N,), and whether any is feasible (N,), from the
+    masked costs, reasons and the largest speed and torque ratios over the joints (N, k).
 
     A feasible base keeps its cheapest feasible configuration (``auto``). An infeasible one reports
     the configuration that got furthest through the checks and, among those stopped by a rated
     limit, the one that misses it by the least.
     """
     cheapest = np.argmin(masked_cost, axis=1)
-    any_ok = (reason == _FEASIBLE).any(axis=1)
+    any_ok = any_along(reason == _FEASIBLE, axis=1)
     stage = np.where(reason == _NOT_FINITE, -1, reason)
-    furthest = stage == stage.max(axis=1, keepdims=True)
+    furthest = stage == largest(stage, axis=1)[:, None]
     excess = np.where(
         reason == _VELOCITY_LIMIT,
-        speed_ratio.max(-1),
-        np.where(reason == _TORQUE_LIMIT, torque_ratio.max(-1), 0.0),
+        speed_excess,
+        np.where(reason == _TORQUE_LIMIT, torque_excess, 0.0),
     )
     closest = np.argmin(np.where(furthest, np.nan_to_num(excess, nan=np.inf), np.inf), axis=1)
     return np.where(any_ok, cheapest, closest), any_ok

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..kernels.chain import Chain, FloatArray
 from ..kernels.ik_wrist import WRIST_BRANCHES, wrist_point_ik
 from ..kernels.reasons import Reason
+from ..kernels.short_axes import all_along
 
 
 def is_pose(targets: NDArray[np.float64]) -> bool:
@@ -118,7 +119,7 @@ def fit_position_limits(
     shifted = q - 2 * np.pi * turns
     q = np.where(limited, shifted, q)
     tol = 1e-9
-    within = np.all((q >= low - tol) & (q <= high + tol) | np.isnan(q), axis=-1)
+    within = all_along((q >= low - tol) & (q <= high + tol) | np.isnan(q))
     return q, within
 
 
