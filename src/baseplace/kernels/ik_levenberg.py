@@ -31,8 +31,9 @@ MAX_STEP = 0.5
 ACTIVE_SET_PASSES = 3
 #: Every this many iterations a start must have halved its error (or be within
 #: :data:`STALL_ERROR`), or it is given up: a start that has fallen into a local minimum against
-#: the limits creeps on for its whole iteration budget otherwise (on the Panda it cut the time
-#: per start threefold and kept 9 in 10 of the converging ones).
+#: the limits creeps on for its whole iteration budget otherwise (on the Panda, from random
+#: starts with up to 100 iterations, it cut the time per start threefold and kept about 5 in 6
+#: of the starts that converged: more starts for the same time).
 STALL_ITERATIONS = 10
 STALL_ERROR = 1e-4
 
@@ -239,11 +240,10 @@ def bounded_step(
 
 @numba.njit(cache=True, nogil=True)
 def workspace(n: int) -> tuple[np.ndarray, ...]:
-    """The scratch arrays of :func:`refine` for an n-joint chain, made once and reused for every
-    start (allocations inside the iteration cost as much as the kinematics): tool rotation and
-    position, Jacobian and error, each twice (current and trial), the step, the trial joints, the
-    joint axes, and the workspaces of :func:`tool_error` and :func:`bounded_step` (the last one,
-    the free joints)."""
+    """The scratch arrays of :func:`refine` for an n-joint chain, made once per target and reused
+    by each of its starts and steps: tool rotation and position, Jacobian and error, each twice
+    (current and trial), the step, the trial joints, the joint axes, and the workspaces of
+    :func:`tool_error` and :func:`bounded_step` (the last one, the free joints)."""
     return (
         np.empty((3, 3)),
         np.empty(3),
