@@ -24,30 +24,76 @@ Angles here are kinematic (``q + joint_offset``). Labels are those of
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .chain import FloatArray
-from .ik_spherical import elbow_is_up
-from .spatial import homogeneous, rigid_inverse, rot_x, rot_z, wrap_angle
+from .compiled import serial_and_parallel, spread
+from .spatial import wrap_angle
 
 # Slack on the elbow's |cos q3| <= 1. Generous on purpose: near a wrist singularity joint 6 is
 # ill-conditioned, so a target at full stretch can land a little outside; the solver polishes such
 # candidates numerically and keeps only those that reach the target (see model/ik_closed.py).
 _TOL = 1e-5
 _SINGULAR = 1e-10  # |sin(q5)| below this: q6 is treated as free; above it the formula is accurate
+#: Poses below which the solver runs on one thread.
+PARALLEL_POSES = 4096
 
 
-def _dh(theta: FloatArray, d: float, a: float, alpha: float) -> FloatArray:
-    """Standard DH transform ``Rz(theta) Tz(d) Tx(a) Rx(alpha)``, shape (..., 4, 4)."""
-    rz = rot_z(theta)
-    offset = np.stack([a * np.cos(theta), a * np.sin(theta), np.full_like(theta, d)], axis=-1)
-    return homogeneous(rz @ rot_x(alpha), offset)
+@numba.njit(cache=True, nogil=True)
+def _clip1(x: float) -> float:
+    return min(max(x, -1.0), 1.0)
 
 
+@numba.njit(cache=True, nogil=True)
+def _dh(theta: float, d: float, a: float, alpha: float, out: FloatArray) -> None:
+    """Standard DH transform ``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` into ``out`` (4, 4)."""
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+    out[0, 0], out[0, 1], out[0, 2], out[0, 3] = ct, -st * ca, st * sa, a * ct
+    out[1, 0], out[1, 1], out[1, 2], out[1, 3] = st, ct * ca, -ct * sa, a * st
+    out[2, 0], out[2, 1], out[2, 2], out[2, 3] = 0.0, sa, ca, d
+    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _product(a: FloatArray, b: FloatArray, out: FloatArray) -> None:
+    """``out = a @ b`` for square matrices (``out`` distinct from both)."""
+    n = a.shape[0]
+    for i in range(n):
+        for j in range(n):
+            s = 0.0
+            for k in range(n):
+                s += a[i, k] * b[k, j]
+            out[i, j] = s
+
+
+@numba.njit(cache=True, nogil=True)
+def _rigid_inverse(t: FloatArray, out: FloatArray) -> None:
+    """``out = [R^T, -R^T p]`` of a rigid transform ``t`` (4, 4)."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = t[j, i]
+        out[i, 3] = -(t[0, i] * t[0, 3] + t[1, i] * t[1, 3] + t[2, i] * t[2, 3])
+        out[3, i] = 0.0
+    out[3, 3] = 1.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _rz_rx(angle_z: float, angle_x: float, out: FloatArray) -> None:
+    """``out = Rz(angle_z) Rx(angle_x)`` (3, 3)."""
+    cz, sz, cx, sx = math.cos(angle_z), math.sin(angle_z), math.cos(angle_x), math.sin(angle_x)
+    out[0, 0], out[0, 1], out[0, 2] = cz, -sz * cx, sz * sx
+    out[1, 0], out[1, 1], out[1, 2] = sz, cz * cx, -cz * sx
+    out[2, 0], out[2, 1], out[2, 2] = 0.0, sx, cx
+
+
+@numba.njit(cache=True, nogil=True)
 def _singular_wrist_6(
-    t: FloatArray, t01: FloatArray, p5: FloatArray, x5: FloatArray, d5: float, a2: float, a3: float
-) -> FloatArray:
+    t: FloatArray, t01: FloatArray, p5: FloatArray, x5: float, d5: float, a2: float, a3: float
+) -> float:
     """Joint 6 when ``sin q5 = 0``: axes 2, 3, 4 and 6 are parallel and one angle is free.
 
     The free angle is ``phi = q2 + q3 + q4``; it swings the origin of DH frame 4 on a circle of
@@ -55,22 +101,119 @@ def _singular_wrist_6(
     ``sqrt(a2^2 + a3^2)`` from the shoulder (the elbow square) or as near as the circle allows,
     which keeps the planar arm reachable whenever any choice does; ``q6`` then follows.
     """
-    local = np.einsum("...ji,...j->...i", t01[..., :3, :3], p5 - t01[..., :3, 3])
-    distance = np.hypot(local[..., 0], local[..., 1])
-    bearing = np.arctan2(local[..., 1], local[..., 0])
-    wanted = np.clip(np.hypot(a2, a3), np.abs(distance - d5), distance + d5)
-    denominator = 2 * distance * d5
-    cos_gamma = np.where(
-        denominator > 0,
-        (distance**2 + d5**2 - wanted**2) / np.where(denominator > 0, denominator, 1.0),
-        1.0,
+    # p5 in DH frame 1: the arm's plane is its x-y plane
+    local_x = (
+        t01[0, 0] * (p5[0] - t01[0, 3]) + t01[1, 0] * (p5[1] - t01[1, 3]) + t01[2, 0] * (p5[2] - t01[2, 3])
     )
-    phi = bearing + np.arccos(np.clip(cos_gamma, -1.0, 1.0)) + np.pi / 2
-    r04 = t01[..., :3, :3] @ rot_z(phi) @ rot_x(np.pi / 2)
-    # R46 = Rz(q5) Rx(-pi/2) Rz(q6)
-    m = rot_x(np.pi / 2) @ np.swapaxes(rot_z(x5), -1, -2) @ np.swapaxes(r04, -1, -2)
-    m = m @ t[..., :3, :3]
-    return np.arctan2(m[..., 1, 0], m[..., 0, 0])
+    local_y = (
+        t01[0, 1] * (p5[0] - t01[0, 3]) + t01[1, 1] * (p5[1] - t01[1, 3]) + t01[2, 1] * (p5[2] - t01[2, 3])
+    )
+    distance = math.hypot(local_x, local_y)
+    bearing = math.atan2(local_y, local_x)
+    wanted = min(max(math.hypot(a2, a3), abs(distance - d5)), distance + d5)
+    denominator = 2 * distance * d5
+    cos_gamma = (distance**2 + d5**2 - wanted**2) / denominator if denominator > 0 else 1.0
+    phi = bearing + math.acos(_clip1(cos_gamma)) + math.pi / 2
+    turn, r04, r05 = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
+    _rz_rx(phi, math.pi / 2, turn)
+    _product(t01[:3, :3], turn, r04)
+    # R46 = Rz(q5) Rx(-pi/2) Rz(q6), so Rz(q6) = (R04 Rz(q5) Rx(-pi/2))^T R: q6 from its first column
+    _rz_rx(x5, -math.pi / 2, turn)
+    _product(r04, turn, r05)
+    c6 = r05[0, 0] * t[0, 0] + r05[1, 0] * t[1, 0] + r05[2, 0] * t[2, 0]
+    s6 = r05[0, 1] * t[0, 0] + r05[1, 1] * t[1, 0] + r05[2, 1] * t[2, 0]
+    return math.atan2(s6, c6)
+
+
+@numba.njit(cache=True, nogil=True)
+def _elbow_is_up(reach: float, height: float, elbow_x: float, elbow_y: float) -> bool:
+    """:func:`~.ik_spherical.elbow_is_up` of one point."""
+    cross = reach * elbow_y - height * elbow_x
+    return cross * (-1.0 if reach < 0 else 1.0) >= 0
+
+
+@numba.njit(cache=True, nogil=True)
+def _ur_ik_one(
+    t: FloatArray,
+    d1: float,
+    a2: float,
+    a3: float,
+    d4: float,
+    d5: float,
+    d6: float,
+    x: FloatArray,
+    ok: NDArray[np.bool_],
+) -> None:
+    """The eight solutions (8, 6) of one flange pose (4, 4), unwrapped, and which exist (8,)."""
+    p5 = np.empty(3)
+    for k in range(3):
+        p5[k] = t[k, 3] - d6 * t[k, 2]
+    radius = math.hypot(p5[0], p5[1])
+    heading = math.atan2(p5[1], p5[0])
+    ratio = d4 / radius if radius > 0 else 0.0
+    shoulder_ok = radius > 0 and abs(ratio) <= 1 + _TOL
+    lean = math.asin(_clip1(ratio))
+    t01, t45, t56, t46 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    inv01, inv46, middle, planar = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    for s in range(2):
+        x1 = heading + lean if s == 0 else heading + math.pi - lean
+        nx_, ny_ = math.sin(x1), -math.cos(x1)  # n = (sin q1, -cos q1, 0)
+        c5 = _clip1(t[0, 2] * nx_ + t[1, 2] * ny_)
+        nx = t[0, 0] * nx_ + t[1, 0] * ny_
+        ny = t[0, 1] * nx_ + t[1, 1] * ny_
+        _dh(x1, d1, 0.0, math.pi / 2, t01)
+        _rigid_inverse(t01, inv01)
+        for w in range(2):
+            sigma = 1.0 if w == 0 else -1.0
+            # |sin q5| from n's components across z6: no cancellation near the singularity
+            s5 = sigma * math.hypot(nx, ny)
+            x5 = math.atan2(s5, c5)
+            if abs(s5) < _SINGULAR:
+                x6 = _singular_wrist_6(t, t01, p5, x5, d5, a2, a3)
+            else:
+                x6 = math.atan2(-sigma * ny, sigma * nx)
+            _dh(x5, d5, 0.0, -math.pi / 2, t45)
+            _dh(x6, d6, 0.0, 0.0, t56)
+            _product(t45, t56, t46)
+            _rigid_inverse(t46, inv46)
+            _product(inv01, t, middle)
+            _product(middle, inv46, planar)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) Tz(d4) Rx(pi/2)
+            px, py = planar[0, 3], planar[1, 3]
+            c3 = (px**2 + py**2 - a2**2 - a3**2) / (2 * a2 * a3)
+            elbow_ok = shoulder_ok and abs(c3) <= 1 + _TOL
+            x3_abs = math.acos(_clip1(c3))
+            # Rz(q2 + q3 + q4) = planar rotation . Rx(pi/2)^T: its first column is planar's
+            total = math.atan2(planar[1, 0], planar[0, 0])
+            x2_a = math.atan2(py, px) - math.atan2(a3 * math.sin(x3_abs), a2 + a3 * math.cos(x3_abs))
+            x2_b = math.atan2(py, px) - math.atan2(-a3 * math.sin(x3_abs), a2 + a3 * math.cos(x3_abs))
+            # px is the reach along x1 and py the height above the shoulder (y1 is the base's z)
+            up_first = _elbow_is_up(px, py, a2 * math.cos(x2_a), a2 * math.sin(x2_a))
+            for e in range(2):
+                first = (e == 0) == up_first
+                x2, x3 = (x2_a, x3_abs) if first else (x2_b, -x3_abs)
+                slot = 4 * s + 2 * e + w
+                x[slot, 0], x[slot, 1], x[slot, 2] = x1, x2, x3
+                x[slot, 3], x[slot, 4], x[slot, 5] = total - x2 - x3, x5, x6
+                ok[slot] = elbow_ok
+
+
+def _ur_ik_all(
+    flanges: FloatArray,
+    d1: float,
+    a2: float,
+    a3: float,
+    d4: float,
+    d5: float,
+    d6: float,
+    x: FloatArray,
+    ok: NDArray[np.bool_],
+) -> None:
+    """:func:`_ur_ik_one` of every flange pose (P, 4, 4) into ``x`` (P, 8, 6) and ``ok`` (P, 8)."""
+    for i in numba.prange(flanges.shape[0]):
+        _ur_ik_one(flanges[i], d1, a2, a3, d4, d5, d6, x[i], ok[i])
+
+
+_ur_ik_serial, _ur_ik_parallel = serial_and_parallel(_ur_ik_all, cache=True, nogil=True)
 
 
 def ur_ik(
@@ -94,56 +237,11 @@ def ur_ik(
     """
     t = np.asarray(flange, dtype=float)
     batch = t.shape[:-2]
-    x6_axis, y6_axis, z6_axis = t[..., :3, 0], t[..., :3, 1], t[..., :3, 2]
-    p5 = t[..., :3, 3] - d6 * z6_axis
-    radius = np.hypot(p5[..., 0], p5[..., 1])
-    heading = np.arctan2(p5[..., 1], p5[..., 0])
-    ratio = d4 / np.where(radius > 0, radius, np.inf)
-    shoulder_ok = (radius > 0) & (np.abs(ratio) <= 1 + _TOL)
-    lean = np.arcsin(np.clip(ratio, -1.0, 1.0))
-
-    x = np.full((*batch, 8, 6), np.nan)
-    ok = np.zeros((*batch, 8), dtype=bool)
-    for s, x1 in enumerate((heading + lean, heading + np.pi - lean)):
-        n = np.stack([np.sin(x1), -np.cos(x1), np.zeros_like(x1)], axis=-1)
-        c5 = np.clip(np.sum(z6_axis * n, axis=-1), -1.0, 1.0)
-        nx = np.sum(x6_axis * n, axis=-1)
-        ny = np.sum(y6_axis * n, axis=-1)
-        t01 = _dh(x1, d1, 0.0, np.pi / 2)
-        for w, sigma in enumerate((1.0, -1.0)):
-            # |sin q5| from n's components across z6: no cancellation near the singularity
-            s5 = sigma * np.hypot(nx, ny)
-            x5 = np.arctan2(s5, c5)
-            singular = np.abs(s5) < _SINGULAR
-            x6 = np.where(
-                singular,
-                _singular_wrist_6(t, t01, p5, x5, d5, a2, a3),
-                np.arctan2(-sigma * ny, sigma * nx),
-            )
-            t46 = _dh(x5, d5, 0.0, -np.pi / 2) @ _dh(x6, d6, 0.0, 0.0)
-            planar = rigid_inverse(t01) @ t @ rigid_inverse(t46)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) ...
-            px, py = planar[..., 0, 3], planar[..., 1, 3]
-            c3 = (px**2 + py**2 - a2**2 - a3**2) / (2 * a2 * a3)
-            elbow_ok = shoulder_ok & (np.abs(c3) <= 1 + _TOL)
-            x3_abs = np.arccos(np.clip(c3, -1.0, 1.0))
-            # Rz(q2 + q3 + q4) = planar rotation . Rx(pi/2)^T
-            turn = planar[..., :3, :3] @ rot_x(-np.pi / 2)
-            total = np.arctan2(turn[..., 1, 0], turn[..., 0, 0])
-            arm = []
-            for x3 in (x3_abs, -x3_abs):
-                x2 = np.arctan2(py, px) - np.arctan2(a3 * np.sin(x3), a2 + a3 * np.cos(x3))
-                arm.append((x2, x3))
-            # px is the reach along x1 and py the height above the shoulder (y1 is the base's z)
-            up_first = elbow_is_up(px, py, a2 * np.cos(arm[0][0]), a2 * np.sin(arm[0][0]))
-            ordered = (
-                tuple(np.where(up_first, a, b) for a, b in zip(arm[0], arm[1], strict=True)),
-                tuple(np.where(up_first, b, a) for a, b in zip(arm[0], arm[1], strict=True)),
-            )
-            for e, (x2, x3) in enumerate(ordered):
-                slot = 4 * s + 2 * e + w
-                x4 = total - x2 - x3
-                x[..., slot, :] = np.stack([x1, x2, x3, x4, x5, x6], axis=-1)
-                ok[..., slot] = elbow_ok
+    flat = np.ascontiguousarray(t.reshape(-1, 4, 4))
+    x = np.empty((len(flat), 8, 6))
+    ok = np.empty((len(flat), 8), dtype=np.bool_)
+    kernel = _ur_ik_parallel if spread(len(flat), PARALLEL_POSES) else _ur_ik_serial
+    kernel(flat, d1, a2, a3, d4, d5, d6, x, ok)
     x = wrap_angle(x)
     x[~ok] = np.nan
-    return x, ok
+    return x.reshape(*batch, 8, 6), ok.reshape(*batch, 8)
