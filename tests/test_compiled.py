@@ -20,7 +20,7 @@ import pytest
 
 import baseplace as bp
 from baseplace import evaluate
-from baseplace.kernels import compiled, dynamics, ik_levenberg, ik_ur, move, quadrature
+from baseplace.kernels import compiled, dynamics, ik_levenberg, ik_spherical, ik_ur, move, quadrature
 from baseplace.model.ik_numeric import NumericIK
 
 PAIRS = [
@@ -29,6 +29,7 @@ PAIRS = [
     (move._fused_serial, move._fused_parallel),
     (ik_levenberg._refine_serial, ik_levenberg._refine_parallel),
     (ik_ur._ur_ik_serial, ik_ur._ur_ik_parallel),
+    (ik_spherical._puma_ik_serial, ik_spherical._puma_ik_parallel),
 ]
 
 # inverse dynamics of a few samples (the serial kernel) or of many (the parallel one), then

@@ -32,6 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .chain import FloatArray
 from .compiled import serial_and_parallel, spread
+from .frames import clip_unit, dh_transform, product, rigid_inverse, rz_rx
+from .ik_spherical import elbow_is_up
 from .spatial import wrap_angle
 
 # Slack on the elbow's |cos q3| <= 1. Generous on purpose: near a wrist singularity joint 6 is
@@ -41,53 +43,6 @@ _TOL = 1e-5
 _SINGULAR = 1e-10  # |sin(q5)| below this: q6 is treated as free; above it the formula is accurate
 #: Poses below which the solver runs on one thread.
 PARALLEL_POSES = 4096
-
-
-@numba.njit(cache=True, nogil=True)
-def _clip1(x: float) -> float:
-    return min(max(x, -1.0), 1.0)
-
-
-@numba.njit(cache=True, nogil=True)
-def _dh(theta: float, d: float, a: float, alpha: float, out: FloatArray) -> None:
-    """Standard DH transform ``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` into ``out`` (4, 4)."""
-    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
-    out[0, 0], out[0, 1], out[0, 2], out[0, 3] = ct, -st * ca, st * sa, a * ct
-    out[1, 0], out[1, 1], out[1, 2], out[1, 3] = st, ct * ca, -ct * sa, a * st
-    out[2, 0], out[2, 1], out[2, 2], out[2, 3] = 0.0, sa, ca, d
-    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _product(a: FloatArray, b: FloatArray, out: FloatArray) -> None:
-    """``out = a @ b`` for square matrices (``out`` distinct from both)."""
-    n = a.shape[0]
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += a[i, k] * b[k, j]
-            out[i, j] = s
-
-
-@numba.njit(cache=True, nogil=True)
-def _rigid_inverse(t: FloatArray, out: FloatArray) -> None:
-    """``out = [R^T, -R^T p]`` of a rigid transform ``t`` (4, 4)."""
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = t[j, i]
-        out[i, 3] = -(t[0, i] * t[0, 3] + t[1, i] * t[1, 3] + t[2, i] * t[2, 3])
-        out[3, i] = 0.0
-    out[3, 3] = 1.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _rz_rx(angle_z: float, angle_x: float, out: FloatArray) -> None:
-    """``out = Rz(angle_z) Rx(angle_x)`` (3, 3)."""
-    cz, sz, cx, sx = math.cos(angle_z), math.sin(angle_z), math.cos(angle_x), math.sin(angle_x)
-    out[0, 0], out[0, 1], out[0, 2] = cz, -sz * cx, sz * sx
-    out[1, 0], out[1, 1], out[1, 2] = sz, cz * cx, -cz * sx
-    out[2, 0], out[2, 1], out[2, 2] = 0.0, sx, cx
 
 
 @numba.njit(cache=True, nogil=True)
@@ -113,23 +68,16 @@ def _singular_wrist_6(
     wanted = min(max(math.hypot(a2, a3), abs(distance - d5)), distance + d5)
     denominator = 2 * distance * d5
     cos_gamma = (distance**2 + d5**2 - wanted**2) / denominator if denominator > 0 else 1.0
-    phi = bearing + math.acos(_clip1(cos_gamma)) + math.pi / 2
+    phi = bearing + math.acos(clip_unit(cos_gamma)) + math.pi / 2
     turn, r04, r05 = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
-    _rz_rx(phi, math.pi / 2, turn)
-    _product(t01[:3, :3], turn, r04)
+    rz_rx(phi, math.pi / 2, turn)
+    product(t01[:3, :3], turn, r04)
     # R46 = Rz(q5) Rx(-pi/2) Rz(q6), so Rz(q6) = (R04 Rz(q5) Rx(-pi/2))^T R: q6 from its first column
-    _rz_rx(x5, -math.pi / 2, turn)
-    _product(r04, turn, r05)
+    rz_rx(x5, -math.pi / 2, turn)
+    product(r04, turn, r05)
     c6 = r05[0, 0] * t[0, 0] + r05[1, 0] * t[1, 0] + r05[2, 0] * t[2, 0]
     s6 = r05[0, 1] * t[0, 0] + r05[1, 1] * t[1, 0] + r05[2, 1] * t[2, 0]
     return math.atan2(s6, c6)
-
-
-@numba.njit(cache=True, nogil=True)
-def _elbow_is_up(reach: float, height: float, elbow_x: float, elbow_y: float) -> bool:
-    """:func:`~.ik_spherical.elbow_is_up` of one point."""
-    cross = reach * elbow_y - height * elbow_x
-    return cross * (-1.0 if reach < 0 else 1.0) >= 0
 
 
 @numba.njit(cache=True, nogil=True)
@@ -152,17 +100,17 @@ def _ur_ik_one(
     heading = math.atan2(p5[1], p5[0])
     ratio = d4 / radius if radius > 0 else 0.0
     shoulder_ok = radius > 0 and abs(ratio) <= 1 + _TOL
-    lean = math.asin(_clip1(ratio))
+    lean = math.asin(clip_unit(ratio))
     t01, t45, t56, t46 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     inv01, inv46, middle, planar = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     for s in range(2):
         x1 = heading + lean if s == 0 else heading + math.pi - lean
         nx_, ny_ = math.sin(x1), -math.cos(x1)  # n = (sin q1, -cos q1, 0)
-        c5 = _clip1(t[0, 2] * nx_ + t[1, 2] * ny_)
+        c5 = clip_unit(t[0, 2] * nx_ + t[1, 2] * ny_)
         nx = t[0, 0] * nx_ + t[1, 0] * ny_
         ny = t[0, 1] * nx_ + t[1, 1] * ny_
-        _dh(x1, d1, 0.0, math.pi / 2, t01)
-        _rigid_inverse(t01, inv01)
+        dh_transform(x1, d1, 0.0, math.pi / 2, t01)
+        rigid_inverse(t01, inv01)
         for w in range(2):
             sigma = 1.0 if w == 0 else -1.0
             # |sin q5| from n's components across z6: no cancellation near the singularity
@@ -172,22 +120,22 @@ def _ur_ik_one(
                 x6 = _singular_wrist_6(t, t01, p5, x5, d5, a2, a3)
             else:
                 x6 = math.atan2(-sigma * ny, sigma * nx)
-            _dh(x5, d5, 0.0, -math.pi / 2, t45)
-            _dh(x6, d6, 0.0, 0.0, t56)
-            _product(t45, t56, t46)
-            _rigid_inverse(t46, inv46)
-            _product(inv01, t, middle)
-            _product(middle, inv46, planar)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) Tz(d4) Rx(pi/2)
+            dh_transform(x5, d5, 0.0, -math.pi / 2, t45)
+            dh_transform(x6, d6, 0.0, 0.0, t56)
+            product(t45, t56, t46)
+            rigid_inverse(t46, inv46)
+            product(inv01, t, middle)
+            product(middle, inv46, planar)  # Rz(q2) Tx(a2) Rz(q3) Tx(a3) Rz(q4) Tz(d4) Rx(pi/2)
             px, py = planar[0, 3], planar[1, 3]
             c3 = (px**2 + py**2 - a2**2 - a3**2) / (2 * a2 * a3)
             elbow_ok = shoulder_ok and abs(c3) <= 1 + _TOL
-            x3_abs = math.acos(_clip1(c3))
+            x3_abs = math.acos(clip_unit(c3))
             # Rz(q2 + q3 + q4) = planar rotation . Rx(pi/2)^T: its first column is planar's
             total = math.atan2(planar[1, 0], planar[0, 0])
             x2_a = math.atan2(py, px) - math.atan2(a3 * math.sin(x3_abs), a2 + a3 * math.cos(x3_abs))
             x2_b = math.atan2(py, px) - math.atan2(-a3 * math.sin(x3_abs), a2 + a3 * math.cos(x3_abs))
             # px is the reach along x1 and py the height above the shoulder (y1 is the base's z)
-            up_first = _elbow_is_up(px, py, a2 * math.cos(x2_a), a2 * math.sin(x2_a))
+            up_first = elbow_is_up(px, py, a2 * math.cos(x2_a), a2 * math.sin(x2_a))
             for e in range(2):
                 first = (e == 0) == up_first
                 x2, x3 = (x2_a, x3_abs) if first else (x2_b, -x3_abs)
