@@ -17,6 +17,7 @@ from ..kernels.chain import Chain, FloatArray
 from ..kernels.ik_wrist import WRIST_BRANCHES, wrist_point_ik
 from ..kernels.reasons import Reason
 from ..kernels.short_axes import all_along
+from ..kernels.turns import carry_turns_in_place
 
 
 def is_pose(targets: NDArray[np.float64]) -> bool:
@@ -143,17 +144,8 @@ def carry_turns(q: ArrayLike, limits: FloatArray, revolute: NDArray[np.bool_]) -
     out = np.array(q, dtype=float)
     low, high = limits[:, 0], limits[:, 1]
     limited = revolute & np.isfinite(low) & np.isfinite(high)
-    if not np.any(limited) or out.shape[-2] < 2:
+    if not np.any(limited) or out.shape[-2] < 2 or out.size == 0:
         return out
-    tol = 1e-9
-    for p in range(1, out.shape[-2]):
-        previous, current = out[..., p - 1, :], out[..., p, :]
-        with np.errstate(invalid="ignore"):
-            nearest = current + 2 * np.pi * np.round((previous - current) / (2 * np.pi))
-            candidates = np.stack([nearest, nearest - 2 * np.pi, nearest + 2 * np.pi])
-            inside = (candidates >= low - tol) & (candidates <= high + tol)
-            distance = np.where(inside, np.abs(candidates - previous), np.inf)
-        pick = np.argmin(distance, axis=0)
-        chosen = np.take_along_axis(candidates, pick[None], axis=0)[0]
-        out[..., p, :] = np.where(limited & inside.any(axis=0), chosen, current)
-    return out
+    paths = np.ascontiguousarray(out.reshape(-1, *out.shape[-2:]))
+    carry_turns_in_place(paths, np.asarray(low, dtype=float), np.asarray(high, dtype=float), limited)
+    return paths.reshape(out.shape)
