@@ -15,12 +15,56 @@ or below the shoulder–wrist line).
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .chain import FloatArray
 
 WRIST_BRANCHES = ("front-up", "front-down", "back-up", "back-down")
+
+
+@numba.njit(cache=True, nogil=True)
+def _wrap(angle: float) -> float:
+    """``(angle + pi) % (2 pi) - pi``: numba's remainder of floats is Python's and numpy's (floored)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@numba.njit(cache=True, nogil=True)
+def _wrist_points(
+    points: FloatArray,
+    shoulder_height: float,
+    upper_arm: float,
+    forearm: float,
+    out: FloatArray,
+    reach: np.ndarray,
+) -> None:
+    """:func:`wrist_point_ik` of points (P, 3) into ``out`` (P, 4, 3) and ``reach`` (P, 4)."""
+    for i in range(points.shape[0]):
+        x, y, z = points[i, 0], points[i, 1], points[i, 2]
+        horizontal = math.hypot(x, y)
+        height = z - shoulder_height
+        heading = math.atan2(y, x)
+        # sin(q3) from the law of cosines on the shoulder–elbow–wrist triangle
+        s3 = (horizontal**2 + height**2 - upper_arm**2 - forearm**2) / (2 * upper_arm * forearm)
+        # a hair of tolerance keeps points exactly at full stretch reachable
+        reachable = abs(s3) <= 1.0 + 1e-12
+        q3_a = math.asin(min(max(s3, -1.0), 1.0))  # cos(q3) >= 0
+        q3_b = math.pi - q3_a  # cos(q3) <= 0
+        # front: reach r = +horizontal; back: joint 1 turned by pi, r = -horizontal. Elbow up
+        # <=> cross(wrist, elbow) has the sign of the reach, which is cos(q3) > 0 at the front.
+        for branch in range(4):
+            q1 = heading if branch < 2 else heading + math.pi
+            r = horizontal if branch < 2 else -horizontal
+            q3 = q3_a if branch == 0 or branch == 3 else q3_b
+            a = upper_arm + forearm * math.sin(q3)
+            b = forearm * math.cos(q3)
+            q2 = math.atan2(height, r) - math.atan2(-b, a)  # (r, h) is (a, -b) rotated by q2
+            reach[i, branch] = reachable
+            for j, angle in enumerate((q1, q2, q3)):
+                out[i, branch, j] = _wrap(angle) if reachable else np.nan
 
 
 def wrist_point_ik(
@@ -42,36 +86,8 @@ def wrist_point_ik(
     reachable : ndarray of bool, shape (..., 4)
     """
     p = np.asarray(points, dtype=float)
-    horizontal = np.hypot(p[..., 0], p[..., 1])
-    height = p[..., 2] - shoulder_height
-    heading = np.arctan2(p[..., 1], p[..., 0])
-    # sin(q3) from the law of cosines on the shoulder–elbow–wrist triangle
-    s3 = (horizontal**2 + height**2 - upper_arm**2 - forearm**2) / (2 * upper_arm * forearm)
-    # a hair of tolerance keeps points exactly at full stretch reachable
-    reachable = np.abs(s3) <= 1.0 + 1e-12
-    s3 = np.clip(s3, -1.0, 1.0)
-    q3_a = np.arcsin(s3)  # cos(q3) >= 0
-    q3_b = np.pi - q3_a  # cos(q3) <= 0
-
-    out = np.empty((*p.shape[:-1], 4, 3))
-    # front: reach r = +horizontal; back: joint 1 turned by pi, r = -horizontal.
-    # elbow up <=> cross(wrist, elbow) has the sign of the reach, which is cos(q3) > 0 at the front.
-    for index, (q1, r, q3) in enumerate(
-        [
-            (heading, horizontal, q3_a),
-            (heading, horizontal, q3_b),
-            (heading + np.pi, -horizontal, q3_b),
-            (heading + np.pi, -horizontal, q3_a),
-        ]
-    ):
-        a = upper_arm + forearm * np.sin(q3)
-        b = forearm * np.cos(q3)
-        # (r, h) is (a, -b) rotated by q2
-        q2 = np.arctan2(height, r) - np.arctan2(-b, a)
-        out[..., index, 0] = q1
-        out[..., index, 1] = q2
-        out[..., index, 2] = q3
-    out = (out + np.pi) % (2 * np.pi) - np.pi
-    reach = np.broadcast_to(reachable[..., None], out.shape[:-1]).copy()
-    out[~reach] = np.nan
-    return out, reach
+    flat = np.ascontiguousarray(p.reshape(-1, 3))
+    out = np.empty((len(flat), 4, 3))
+    reach = np.empty((len(flat), 4), dtype=np.bool_)
+    _wrist_points(flat, float(shoulder_height), float(upper_arm), float(forearm), out, reach)
+    return out.reshape(*p.shape[:-1], 4, 3), reach.reshape(*p.shape[:-1], 4)
