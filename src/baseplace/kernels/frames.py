@@ -2,8 +2,9 @@
 
 Scalar, allocation-free counterparts of :mod:`.spatial`'s batched numpy functions: a kernel that
 solves one pose at a time composes a few 3x3 and 4x4 matrices per solution, where numpy's batched
-products would each cost more in calls than in arithmetic. Entries are written out in the order
-numpy's products would sum them, so the results agree with :mod:`.spatial` to the last bit.
+products would each cost more in calls than in arithmetic. Entries are summed in the order numpy's
+products sum them: the compiled UR solver gives the numpy one's results bit for bit, the Puma's
+(whose wrist multiplies in another order) to 4e-12 rad away from the wrist singularity.
 """
 
 from __future__ import annotations

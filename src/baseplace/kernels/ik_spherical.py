@@ -42,7 +42,7 @@ LABELS_8 = tuple(f"{s}-{e}-{w}" for s in SHOULDER for e in ELBOW for w in WRIST)
 
 _TOL = 1e-9  # slack on |cos| <= 1 and similar reach tests, for targets exactly at a boundary
 _SINGULAR = 1e-12  # |sin(q5)| below this: wrist singular, q4 set to zero
-#: Poses below which the solver runs on one thread.
+#: Poses below which a closed-form solver (this one and :mod:`.ik_ur`'s) runs on one thread.
 PARALLEL_POSES = 4096
 
 

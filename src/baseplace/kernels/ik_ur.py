@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from .chain import FloatArray
 from .compiled import serial_and_parallel, spread
 from .frames import clip_unit, dh_transform, product, rigid_inverse, rz_rx
-from .ik_spherical import elbow_is_up
+from .ik_spherical import PARALLEL_POSES, elbow_is_up
 from .spatial import wrap_angle
 
 # Slack on the elbow's |cos q3| <= 1. Generous on purpose: near a wrist singularity joint 6 is
@@ -41,8 +41,6 @@ from .spatial import wrap_angle
 # candidates numerically and keeps only those that reach the target (see model/ik_closed.py).
 _TOL = 1e-5
 _SINGULAR = 1e-10  # |sin(q5)| below this: q6 is treated as free; above it the formula is accurate
-#: Poses below which the solver runs on one thread.
-PARALLEL_POSES = 4096
 
 
 @numba.njit(cache=True, nogil=True)
