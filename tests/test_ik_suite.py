@@ -190,3 +190,22 @@ def test_a_held_joint_and_the_bounds_do_not_stall_the_numeric_solver() -> None:
     assert np.abs(reference.tool(solutions) - expected).max() < 1e-9
     assert np.all(solutions[:, 2] == 0.0)
     assert np.all((solutions >= held[:, 0]) & (solutions <= held[:, 1]))
+
+
+def test_a_redundant_arm_without_held_starts_still_solves() -> None:
+    """``held_starts=0`` (no random starts for the held angles that lose their branch along a
+    cycle) is a valid setting: the held sets then rely on their neighbours' solutions alone."""
+    import dataclasses
+
+    _, panda, reference, _ = next(r for r in ROBOTS if r[0] == "panda")
+    robot = dataclasses.replace(panda, ik=dataclasses.replace(panda.ik, held_starts=0))
+    low, high = robot.position_limits.T
+    q_true = np.random.default_rng(5).uniform(low, high, size=(20, 7))
+    targets = reference.tool(q_true)
+    first = robot.inverse_kinematics(targets)
+    moved = reference.tool(q_true + 0.05 * np.clip(high - q_true, 0, 1))  # a second point nearby
+    second = robot.inverse_kinematics(moved, near=first.q)
+    assert second.feasible.any(axis=-1).mean() >= 0.9
+    q = second.q[second.feasible]
+    expected = np.broadcast_to(moved[:, None], (*second.q.shape[:-1], 4, 4))[second.feasible]
+    assert np.abs(reference.tool(q) - expected).max() < 1e-9

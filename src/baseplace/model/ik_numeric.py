@@ -327,7 +327,7 @@ class NumericIK:
     ) -> None:
         """Refine ``starts`` (R, S, n) of the targets ``rows`` and keep, per branch not found yet,
         the first converged solution on it (S may be the branches, one start each)."""
-        if len(rows) == 0:
+        if len(rows) == 0 or starts.shape[1] == 0:  # nothing to refine (``held_starts=0``)
             return
         refined, ok = solve_from_starts(
             chain, targets[rows], np.ascontiguousarray(starts), limits, iterations or self.max_iterations
