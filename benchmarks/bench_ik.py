@@ -35,7 +35,7 @@ from baseplace.kernels.kinematics import forward_kinematics
 from baseplace.model.ik import IKSolver
 from baseplace.model.ik_recognise import recognise_closed_form
 
-#: Arms of example-robot-data solved numerically: (URDF, tip link); the same as in the IK suite
+#: Arms of example-robot-data solved numerically: (URDF, tip link), six of the IK suite's
 NUMERIC_ARMS = {
     "so100 (5 joints)": ("so_arm_description/urdf/so100.urdf", None),
     "z1 (6)": ("z1_description/urdf/z1.urdf", "link06"),
