@@ -42,7 +42,7 @@ def _wrist(robot, q):  # world position of the tool point at joint positions q (
     return robot.forward_kinematics(q).tool_point
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=30, suppress_health_check=[HealthCheck.filter_too_much])
 @given(
     q0=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
     dq=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),

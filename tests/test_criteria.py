@@ -95,7 +95,7 @@ def potential_energy(arm, q: np.ndarray) -> float:
     return float(-(arm.chain.mass * (com_world @ arm.chain.gravity)).sum())
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25)
 @given(
     st.lists(st.floats(-np.pi, np.pi), min_size=6, max_size=6),
     st.lists(st.floats(-np.pi, np.pi), min_size=6, max_size=6),

@@ -222,7 +222,7 @@ coordinates = st.floats(-2.0, 2.0, allow_nan=False)
 points = st.tuples(coordinates, coordinates, coordinates).map(np.array)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100)
 @given(points, points, points, points)
 def test_segment_segment_distance_bounds_the_samples(
     a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray

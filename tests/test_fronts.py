@@ -29,7 +29,7 @@ def dominated(row: np.ndarray, others: np.ndarray) -> bool:
     return bool(np.any(np.all(others <= row, axis=1) & np.any(others < row, axis=1)))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60)
 @given(
     arrays(
         np.float64,

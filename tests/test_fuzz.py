@@ -28,7 +28,6 @@ MEMORY_BOUND_BYTES = 512 * 2**20
 
 FUZZ = settings(
     max_examples=int(os.environ.get("BASEPLACE_FUZZ_EXAMPLES", "120")),
-    deadline=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )
 

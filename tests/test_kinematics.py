@@ -67,7 +67,7 @@ reachable_points = st.tuples(
 )
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200)
 @given(reachable_points)
 def test_every_paper_arm_branch_reaches_the_target(point: np.ndarray) -> None:
     arm = load_robot("paper-arm")

@@ -153,7 +153,7 @@ def test_puma560_inertia_matrix_matches_the_toolbox():
 
 
 @pytest.mark.parametrize("name", sorted(INDUSTRIAL))
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60)
 @given(q=angles)
 def test_every_ik_solution_reaches_the_target(name, q):
     model = MODELS[name]
@@ -167,7 +167,7 @@ def test_every_ik_solution_reaches_the_target(name, q):
 
 
 @pytest.mark.parametrize("name", sorted(INDUSTRIAL))
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40)
 @given(q=angles, wrist=st.sampled_from([0.0, np.pi, -np.pi]), elbow=st.booleans())
 def test_ik_at_singular_wrist_and_stretched_elbow(name, q, wrist, elbow):
     """q5 = 0 or pi (axes 4 and 6 aligned) and, optionally, the arm stretched out."""

@@ -121,7 +121,7 @@ def test_auto_on_the_paper_arm_reaches_the_exhaustive_optimum(tmp_path: Path) ->
         assert neighbourhood_is_no_better(truth.cost_map, found.best_indices, 2)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25)
 @given(
     centre=st.tuples(st.floats(-0.9, 0.9), st.floats(-0.9, 0.9), st.floats(0.0, 0.5)),
     tilt=st.floats(-3.0, 3.0),

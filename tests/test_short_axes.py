@@ -23,7 +23,7 @@ def check_all(values: np.ndarray, flags: np.ndarray, axis: int) -> None:
     np.testing.assert_array_equal(all_along(flags, axis), flags.all(axis))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60)
 @given(data=st.data(), shape=shapes, passes=st.booleans())
 def test_reductions_equal_numpys(data: st.DataObject, shape: tuple[int, ...], passes: bool) -> None:
     values = data.draw(hnp.arrays(np.float64, shape, elements=floats))
