@@ -5,7 +5,8 @@ for several seeds at each budget of distinct evaluations, from the task's human 
 tasks, method and budget the table gives the median, 90th percentile and worst gap to the optimum
 (%), the share of runs that hit the optimum, and the median number of distinct evaluations.
 ``auto`` runs with ``max_exhaustive=0`` (the exhaustive path off), so it is measured as the search
-it falls back to; its certificates are counted apart.
+it falls back to, with the starts ``solve`` gives it (the bases beneath the task's targets); its
+certificates are counted apart.
 
 Tasks (choices ours, not the paper's):
 
@@ -39,6 +40,7 @@ from baseplace import Criterion, Move, Task, load_robot
 from baseplace.evaluate import make_objective
 from baseplace.io.taskfile import load_task_file
 from baseplace.search import SearchSpace, run_search
+from baseplace.study.problem import beneath_targets
 
 #: label -> (method, extra parameters). "pacs" is the paper's PACS (MaxIt = budget // n_a, so
 #: repeats leave part of the distinct budget unspent).
@@ -68,15 +70,17 @@ class Case:
     robot: str = "paper-arm"
     file: str = ""  # a shipped task file instead of the fields above
 
-    def problem(self) -> tuple[object, SearchSpace, np.ndarray]:
-        """The objective, the space and the human base."""
+    def problem(self) -> tuple[object, SearchSpace, np.ndarray, np.ndarray]:
+        """The objective, the space, the human base and the bases beneath the targets (the
+        starts ``solve`` gives ``auto``)."""
         if self.file:
             problem = load_task_file(EXAMPLES_DIR / self.file).problem
             objective = make_objective(problem.robot, problem.task, problem.criterion)
-            return objective, problem.space, problem.human_base()
+            return objective, problem.space, problem.human_base(), problem.search_starts()
         robot = load_robot(self.robot)
         objective = make_objective(robot, self.task(), Criterion(self.criterion, gamma=self.gamma))
-        return objective, self.space(), np.array(self.initial)
+        initial = np.array(self.initial)
+        return objective, self.space(), initial, beneath_targets(self.task(), self.space(), initial)
 
     def task(self) -> Task:
         targets = [np.array(p) for p in self.points]
@@ -190,7 +194,7 @@ def lookup_objective(cost_map: np.ndarray, space: SearchSpace):
 
 
 def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = False) -> dict:
-    objective, space, initial = case.problem()
+    objective, space, initial, beneath = case.problem()
     exhaustive = run_search("grid", objective, space, budget=None, max_points=space.size)
     assert exhaustive.cost_map is not None
     opt = exhaustive.best_cost
@@ -214,6 +218,7 @@ def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = Fa
                     seed=seed,
                     initial=initial,
                     **params,
+                    **({"starts": beneath} if method == "auto" else {}),
                 )
                 gap = 100.0 * (r.best_cost - opt) / scale if np.isfinite(r.best_cost) else np.inf
                 runs.setdefault((label, budget), []).append((gap, r.evaluations, r.wall_s, r.certificate))

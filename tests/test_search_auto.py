@@ -14,7 +14,7 @@ from search_helpers import quadratic, small_space
 
 from baseplace.search import SearchSpace, run_search
 from baseplace.search.auto import check_radius, default_budget
-from baseplace.search.result import EXACT, NOT_CONFIRMED
+from baseplace.search.result import EXACT, NOT_CONFIRMED, ParameterError
 
 
 def valley(bases: np.ndarray) -> np.ndarray:
@@ -29,6 +29,18 @@ def valley(bases: np.ndarray) -> np.ndarray:
         cost = cost + 0.8 * (b[:, 2] - 0.1) ** 2
     cost[(b[:, 0] > 0.8) & (b[:, 1] < -0.8)] = np.inf
     return cost
+
+
+HOLE = np.array([0.42, -0.34])
+
+
+def hole(bases: np.ndarray) -> np.ndarray:
+    """A broad basin (2.3 at best, far off) and the optimum, 2.0 at HOLE, in a cone only 0.05 m
+    across: what the bases beneath a target look like to a lattice of a 0.02 m grid."""
+    b = np.asarray(bases, dtype=float)
+    broad = 2.3 + 3.0 * np.sum((b[:, :2] - [-0.7, 0.6]) ** 2, axis=1)
+    r = np.linalg.norm(b[:, :2] - HOLE, axis=1)
+    return np.where(r < 0.05, 2.0 + 4.0 * r, broad)
 
 
 def plane_space() -> SearchSpace:
@@ -54,6 +66,50 @@ def test_coarse_to_fine_finds_the_optimum_of_a_diagonal_valley(seed: int) -> Non
     assert found.evaluations <= 500
     assert found.best_cost == truth.best_cost
     np.testing.assert_array_equal(found.best_indices, truth.best_indices)
+
+
+def test_starts_find_a_narrow_basin_the_lattice_misses() -> None:
+    """Given a start one grid step off the cone (and one far from it), every seed ends at the
+    exhaustive optimum; without it, most seeds end in the broad basin."""
+    space = plane_space()
+    truth = exhaustive(hole, space)
+    np.testing.assert_allclose(truth.best_base[:2], HOLE)
+    starts = np.array([[0.44, -0.35, 0.0], [-0.9, 0.9, 0.0]])
+    missed = 0
+    for seed in range(6):
+        found = run_search("auto", hole, space, seed=seed, max_exhaustive=0, starts=starts)
+        assert found.evaluations <= 500 and found.info["starts"] == 2
+        np.testing.assert_array_equal(found.best_indices, truth.best_indices)
+        assert neighbourhood_is_no_better(truth.cost_map, found.best_indices, 2)
+        missed += run_search("auto", hole, space, seed=seed, max_exhaustive=0).best_cost > truth.best_cost
+    assert missed >= 3
+
+
+def test_many_starts_take_at_most_a_tenth_of_the_budget() -> None:
+    """The first lattice goes in three batches; the fourth is the starts, at most a tenth of the
+    budget left (but 3)."""
+    space = plane_space()
+    starts = np.column_stack([np.linspace(-1, 1, 1000), np.linspace(1, -1, 1000), np.zeros(1000)])
+    seen: list[int] = []
+    found = run_search(
+        "auto",
+        valley,
+        space,
+        budget=300,
+        seed=0,
+        max_exhaustive=0,
+        starts=starts,
+        callback=lambda r: seen.append(r.evaluations),
+    )
+    assert found.evaluations <= 300 and found.info["starts"] == 1000
+    lattice, with_starts = seen[2], seen[3]
+    assert 3 <= with_starts - lattice <= (300 - lattice) // 10
+
+
+@pytest.mark.parametrize("starts", [np.zeros((2, 2)), np.array([[0.1, np.nan, 0.0]]), np.zeros(3)])
+def test_starts_of_the_wrong_shape_or_not_finite_are_refused(starts: np.ndarray) -> None:
+    with pytest.raises(ParameterError, match="starts"):
+        run_search("auto", hole, plane_space(), max_exhaustive=0, starts=starts)
 
 
 @pytest.mark.parametrize("method", ["coarse-to-fine", "auto"])
@@ -127,10 +183,12 @@ def test_auto_on_the_paper_arm_reaches_the_exhaustive_optimum(tmp_path: Path) ->
     tilt=st.floats(-3.0, 3.0),
     seed=st.integers(0, 2**31),
     budget=st.integers(30, 400),
+    starts=st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-1, 1)), max_size=12),
 )
-def test_a_certificate_is_true_on_the_exhaustive_map(centre, tilt, seed, budget) -> None:
-    """Whatever the landscape and budget: at most ``budget`` evaluations, and when auto certifies
-    a local optimum, nothing within the radius on the exhaustive map is cheaper."""
+def test_a_certificate_is_true_on_the_exhaustive_map(centre, tilt, seed, budget, starts) -> None:
+    """Whatever the landscape, budget and starts (on the grid or off it): at most ``budget``
+    evaluations, and when auto certifies a local optimum, nothing within the radius on the
+    exhaustive map is cheaper."""
     space = small_space()
 
     def landscape(bases: np.ndarray) -> np.ndarray:
@@ -142,7 +200,15 @@ def test_a_certificate_is_true_on_the_exhaustive_map(centre, tilt, seed, budget)
         return cost
 
     truth = exhaustive(landscape, space)
-    found = run_search("auto", landscape, space, budget=budget, seed=seed, max_exhaustive=0)
+    found = run_search(
+        "auto",
+        landscape,
+        space,
+        budget=budget,
+        seed=seed,
+        max_exhaustive=0,
+        starts=np.reshape(starts, (-1, 3)),
+    )
     assert found.evaluations <= budget
     assert found.best_cost >= truth.best_cost
     if found.certificate.startswith("local optimum"):

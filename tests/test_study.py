@@ -220,3 +220,34 @@ def test_task_file_and_python_problems_agree(coarse: Path) -> None:
     np.testing.assert_allclose(centre.human_base(), [0.5, 0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="human base"):
         bp.PlacementProblem(ARM, TASK, SPACE, human=[0, 0])
+
+
+def test_auto_is_given_the_bases_beneath_every_target() -> None:
+    """``solve``'s ``auto`` starts from the bases beneath each distinct target (points and poses
+    alike), at heights spread over the space's z, with the designer's yaw."""
+    pose = np.eye(4)
+    pose[:3, 3] = [0.3, -0.5, 1.0]
+    a, b = [1.2, 0.8, 0.6], [1.4, -0.6, 1.2]
+    points = bp.Task(moves=(bp.Move(a, b), bp.Move(b, a)))
+    poses = bp.Task(moves=(bp.Move(pose, np.eye(4)),))
+    space = SearchSpace.from_ranges(
+        {"x": "-1:0.1:1", "y": "-1:0.1:1", "z": "-0.5:0.05:0.5", "yaw": "-90:90:90"}
+    )
+    for task, targets in ((points, [a, b]), (poses, [pose[:3, 3], [0.0, 0.0, 0.0]])):
+        problem = bp.PlacementProblem(ARM, task, space, human=[0, 0, 0, np.pi / 2])
+        starts = problem.search_starts()
+        assert starts.shape == (len(targets) * 11, 4)
+        assert {tuple(np.round(s[:2], 9)) for s in starts} == {tuple(np.round(t[:2], 9)) for t in targets}
+        for t in targets:
+            beneath = starts[np.all(np.isclose(starts[:, :2], t[:2]), axis=1)]
+            np.testing.assert_allclose(beneath[:, 2], np.linspace(-0.5, 0.5, 11), atol=1e-12)
+        np.testing.assert_array_equal(starts[:, 3], np.pi / 2)
+    flat = bp.PlacementProblem(ARM, points, SPACE, human=[0, 0, 0]).search_starts()
+    np.testing.assert_array_equal(flat, [[*a[:2], 0.0], [*b[:2], 0.0]])
+    run = study.run_method(
+        bp.PlacementProblem(ARM, points, SPACE, human=[0, 0, 0]),
+        "auto",
+        budget=60,
+        params={"max_exhaustive": 0},
+    )
+    assert run.result.info["starts"] == 2

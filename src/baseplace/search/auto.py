@@ -10,6 +10,9 @@
    the best one, moving on to any cheaper base it finds, until it finds none (certified) or the
    budget is spent (:data:`~.result.NOT_CONFIRMED`). The certificate also says whether the two
    searches, which start from nothing in common, ended at the same base.
+
+A caller's ``starts`` (bases worth searching from: the study layer gives the bases beneath each
+target) go to coarse-to-fine before its lattice's starts (see :mod:`.coarse_to_fine`).
 """
 
 from __future__ import annotations
@@ -77,6 +80,7 @@ def run(
     initial: ArrayLike | None = None,
     max_exhaustive: int | None = None,
     chunk: int = SWEEP_CHUNK,
+    starts: ArrayLike | None = None,
 ) -> SearchResult:
     """The exhaustive search when affordable, otherwise coarse-to-fine and DE with a local check.
 
@@ -100,6 +104,10 @@ def run(
         0 never does.
     chunk : int
         Bases per objective call of the exhaustive pass.
+    starts : array_like, shape (k, d), optional
+        Bases worth searching from ([m], yaw [rad]), each snapped to its nearest grid point:
+        coarse-to-fine searches the cheapest few first
+        (:data:`~.coarse_to_fine.HINTS`). The exhaustive path ignores them.
 
     Returns
     -------
@@ -107,8 +115,8 @@ def run(
         ``certificate`` says how the optimum is known. ``info`` holds ``path`` ("exhaustive" or
         "portfolio"), ``max_exhaustive`` and ``why`` (what was chosen and why), the measured
         ``rate_bases_per_s`` (None when ``max_exhaustive`` was given), and for the portfolio
-        each search's best cost and base (``coarse_to_fine``, ``de``). The exhaustive path
-        returns the ``cost_map``.
+        each search's best cost and base (``coarse_to_fine``, ``de``), and ``starts``, the
+        number of the caller's starts given. The exhaustive path returns the ``cost_map``.
     """
     t0 = time.perf_counter()
     if max_exhaustive is not None and (int(max_exhaustive) != max_exhaustive or max_exhaustive < 0):
@@ -116,9 +124,10 @@ def run(
             "max_exhaustive", f"max_exhaustive must be an integer >= 0, got {max_exhaustive}"
         )
     budget = check_budget(budget, default_budget(space))
+    hints = _hints(space, starts)
     rng = make_rng(seed)
     cache = CachedObjective(objective, space, budget)
-    info: dict[str, Any] = {}
+    info: dict[str, Any] = {"starts": 0 if hints is None else len(hints)}
     certificate = NOT_CONFIRMED
 
     def current(message: str, success: bool | None = None) -> SearchResult:
@@ -157,7 +166,7 @@ def run(
             for indices in space.all_indices(chunk):
                 probe.costs(indices)
         else:
-            certificate = _portfolio(probe, rng, first, initial, info)
+            certificate = _portfolio(probe, rng, first, initial, info, hints)
     except Spent as end:
         if end.stopped and not (cache.exhausted or cache.complete):
             return current(STOPPED_BY_CALLBACK, False)
@@ -165,6 +174,22 @@ def run(
         certificate = EXACT
         return current(f"every base of the space ({space.size}) evaluated")
     return current(f"{cache.evaluations} distinct evaluations")
+
+
+def _hints(space: SearchSpace, starts: ArrayLike | None) -> IntArray | None:
+    """Grid indices (k, d) of the caller's ``starts``; :class:`ParameterError` for a wrong shape
+    or a coordinate that is not finite."""
+    if starts is None:
+        return None
+    points = np.asarray(starts, dtype=float)
+    if points.size == 0:
+        return None
+    if points.ndim != 2 or points.shape[1] != space.dims or not np.isfinite(points).all():
+        raise ParameterError(
+            "starts", f"starts must be finite bases of shape (k, {space.dims}), got shape {points.shape}"
+        )
+    indices: IntArray = space.nearest_indices(points)
+    return indices
 
 
 def _why(size: int, limit: int, rate: float | None) -> str:
@@ -187,8 +212,10 @@ def _portfolio(
     first: coarse_to_fine.Lattice,
     initial: ArrayLike | None,
     info: dict[str, Any],
+    hints: IntArray | None = None,
 ) -> str:
-    """Coarse-to-fine, DE, then the local check, through one cache; returns the certificate."""
+    """Coarse-to-fine (from ``hints`` first), DE, then the local check, through one cache;
+    returns the certificate."""
     cache, space = probe.cache, probe.space
     assert cache.budget is not None
     radius = check_radius(space)
@@ -196,7 +223,11 @@ def _portfolio(
     # what a check costs, but never more than a fifth of a small budget
     reserve = min(len(probe.around(space.centre_indices(), _box(probe, radius))), total // 5)
     c2f_share, de_share = shares(space)
-    _phase(probe, int(np.ceil(c2f_share * total)), lambda: coarse_to_fine.search(probe, rng, {}, first=first))
+    _phase(
+        probe,
+        int(np.ceil(c2f_share * total)),
+        lambda: coarse_to_fine.search(probe, rng, {}, first=first, hints=hints),
+    )
     info["coarse_to_fine"] = _best_record(space, cache.best_cost, cache.best_flat)
     de_budget = min(int(de_share * total), total - cache.evaluations - reserve)
     if de_budget > 0:

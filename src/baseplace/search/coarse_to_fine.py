@@ -11,6 +11,12 @@
    diagonal valleys, which axis moves miss). The dropped starts wait their turn again.
 4. With budget left after every start, a new lattice at half the stride and new offsets.
 
+Starts the caller knows of (``hints``: bases worth searching from, such as the bases beneath
+each target) go first: the :data:`HINTS` cheapest of them, more than a stride apart, are each
+pattern-searched to its end, then join the race at the front of the queue. A narrow basin,
+which the lattice's points around it hide behind a ring of dearer bases, is then not left to
+chance.
+
 Every random choice (the offsets) comes from the run's generator; the same seed gives the same
 result.
 """
@@ -24,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .local import IntArray, Prober, Spent, Walker, descend, race
+from .local import IntArray, Prober, Spent, Walker, descend, pattern_search, race
 from .objective import CachedObjective, Objective
 from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult, build_result, call_back
 from .space import SearchSpace
@@ -35,6 +41,9 @@ LATTICE_SHARE = 0.2
 
 #: Starts raced side by side (:func:`~.local.race`) before the two best are searched to the end.
 RACE = 8
+
+#: Largest number of the caller's starts (``hints``) searched before the lattice's.
+HINTS = 3
 
 
 def lattice_stride(space: SearchSpace, position_axes: list[int], points: float) -> int:
@@ -118,20 +127,26 @@ def search(
     done: dict[str, Any],
     lattice_share: float = LATTICE_SHARE,
     first: Lattice | None = None,
+    hints: IntArray | None = None,
 ) -> None:
     """Run coarse-to-fine through ``probe`` until it raises :class:`~.local.Spent` or the finest
     lattice (stride 1: the whole grid) is done, recording in ``done`` (for ``info``) the lattice
     strides, the number of starts and the local optima reached (flat indices). ``first``: the
-    first lattice, already evaluated."""
+    first lattice, already evaluated; ``hints``: grid indices (k, d) of the caller's starts."""
     done.update(strides=[], starts=0, optima=[])
     taken: list[IntArray] = []
     current = first or first_lattice(probe, rng, lattice_share)
+    searched = hinted(probe, hints, current.stride) if hints is not None and len(hints) else []
     while True:
         done["strides"].append(current.stride)
         step = max(current.stride // 2, 1)
-        queue = [
-            Walker(p, c, step) for p, c in starts(probe, current.points, current.costs, current.stride, taken)
+        lattice_starts = starts(probe, current.points, current.costs, current.stride, taken)
+        # lattice starts within a stride of a hint's walker are in a basin already searched
+        hint_points = [w.point for w in searched]
+        queue = [*searched] + [
+            Walker(p, c, step) for p, c in lattice_starts if not _near(probe, p, hint_points, current.stride)
         ]
+        searched = []
         done["starts"] += len(queue)
         while queue:
             ran = race(probe, queue[:RACE])
@@ -146,6 +161,19 @@ def search(
         stride = max(current.stride // 2, 1)
         points = lattice(probe.space, probe.position_axes, stride, rng)
         current = Lattice(stride, points, probe.costs(points), float("nan"))
+
+
+def hinted(probe: Prober, hints: IntArray, stride: int) -> list[Walker]:
+    """The :data:`HINTS` cheapest feasible ``hints`` more than ``stride`` apart, each
+    pattern-searched from a step of ``stride // 2`` to its end, as walkers at step 1 (in the
+    hints' order by cost) for the race of the lattice's starts that follows. At most a tenth of
+    the budget left goes to evaluating hints (evenly spread over them when there are more)."""
+    left = probe.cache.remaining
+    most = len(hints) if left is None else max(HINTS, left // 10)
+    if len(hints) > most:  # many targets: an even share of them, not the budget
+        hints = hints[np.unique(np.linspace(0, len(hints) - 1, most).round().astype(np.intp))]
+    chosen = starts(probe, hints, probe.costs(hints), stride, [])[:HINTS]
+    return [Walker(*pattern_search(probe, p, c, max(stride // 2, 1)), 1) for p, c in chosen]
 
 
 def _near(probe: Prober, point: IntArray, others: list[IntArray], spacing: int) -> bool:

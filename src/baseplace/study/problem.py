@@ -24,6 +24,45 @@ def quiet(done: int, total: int, note: str) -> None:
     del done, total, note
 
 
+#: Heights (z values of the space) tried beneath each target when z is a free coordinate.
+BENEATH_HEIGHTS = 11
+
+
+def beneath_targets(task: Task, space: SearchSpace, human: ArrayLike) -> FloatArray:
+    """Bases directly beneath each target of ``task``: starts worth searching from.
+
+    For an arm whose first joint turns about the vertical through its base, a base beneath a
+    target puts that axis close to the target: the arm reaches it with the first joint at
+    almost any angle, and the cycle need not turn that
+    joint much for it. Such bases are often the cheapest, in a basin a few centimetres across
+    that a coarse lattice of the space misses (3 of the 20 random tasks of
+    ``benchmarks/bench_search.py``).
+
+    Parameters
+    ----------
+    task : Task
+    space : SearchSpace
+    human : array_like, shape (space.dims,)
+        The designer's base: its z (when z is fixed) and yaw are kept.
+
+    Returns
+    -------
+    bases : ndarray, shape (k, space.dims)
+        ``x, y`` of each distinct target, ``z`` at up to :data:`BENEATH_HEIGHTS` values spread
+        over the space's, yaw the human's.
+    """
+    targets = [m.start for m in task.moves] + [m.goal for m in task.moves]
+    xy = np.unique(np.round([t[:2, 3] if t.shape == (4, 4) else t[:2] for t in targets], 9), axis=0)
+    heights = space.values[2]
+    picks = np.unique(
+        np.linspace(0, heights.size - 1, min(BENEATH_HEIGHTS, heights.size)).round().astype(int)
+    )
+    rows = [[x, y, z] for x, y in xy for z in heights[picks]]
+    bases = np.tile(np.asarray(human, dtype=float)[: space.dims], (len(rows), 1))
+    bases[:, :3] = rows
+    return bases
+
+
 class InputError(ValueError):
     """A problem that cannot be solved as posed, found while running: ``source: field: message``.
 
@@ -103,6 +142,11 @@ class PlacementProblem:
         base = np.zeros(self.space.dims)
         base[: min(len(human), self.space.dims)] = human[: self.space.dims]
         return base
+
+    def search_starts(self) -> FloatArray:
+        """Bases worth searching from (k, space.dims): those beneath each target
+        (:func:`beneath_targets`)."""
+        return beneath_targets(self.task, self.space, self.human_base())
 
     def evaluate(self, bases: ArrayLike, criterion: Criterion | None = None) -> Evaluation:
         """Every criterion at bases (N, d) or one base (d,) ([m], [rad])."""

@@ -107,6 +107,7 @@ def run_method(
     kwargs.update({k: v for k, v in (params or {}).items() if k in info.parameters})
     if info.name == "auto":
         kwargs["chunk"] = sweep_chunk(problem.robot, problem.task)
+        kwargs["starts"] = problem.search_starts()
     if info.exhaustive:
         check_grid_size(problem, max_grid)
         budget = None
