@@ -136,7 +136,7 @@ def search(
     done.update(strides=[], starts=0, optima=[])
     taken: list[IntArray] = []
     current = first or first_lattice(probe, rng, lattice_share)
-    searched = hinted(probe, hints, current.stride) if hints is not None and len(hints) else []
+    searched = search_hints(probe, hints, current.stride) if hints is not None and len(hints) else []
     while True:
         done["strides"].append(current.stride)
         step = max(current.stride // 2, 1)
@@ -163,7 +163,7 @@ def search(
         current = Lattice(stride, points, probe.costs(points), float("nan"))
 
 
-def hinted(probe: Prober, hints: IntArray, stride: int) -> list[Walker]:
+def search_hints(probe: Prober, hints: IntArray, stride: int) -> list[Walker]:
     """The :data:`HINTS` cheapest feasible ``hints`` more than ``stride`` apart, each
     pattern-searched from a step of ``stride // 2`` to its end, as walkers at step 1 (in the
     hints' order by cost) for the race of the lattice's starts that follows. At most a tenth of

@@ -33,17 +33,16 @@ def beneath_targets(task: Task, space: SearchSpace, human: ArrayLike) -> FloatAr
 
     For an arm whose first joint turns about the vertical through its base, a base beneath a
     target puts that axis close to the target: the arm reaches it with the first joint at
-    almost any angle, and the cycle need not turn that
-    joint much for it. Such bases are often the cheapest, in a basin a few centimetres across
-    that a coarse lattice of the space misses (3 of the 20 random tasks of
-    ``benchmarks/bench_search.py``).
+    almost any angle, and the cycle need not turn that joint much for it. Such bases are often
+    the cheapest, in a basin a few centimetres across that a coarse lattice of the space misses
+    (3 of the 20 random plane tasks of ``benchmarks/bench_search.py``).
 
     Parameters
     ----------
     task : Task
     space : SearchSpace
     human : array_like, shape (space.dims,)
-        The designer's base: its z (when z is fixed) and yaw are kept.
+        The designer's base, whose yaw the bases keep.
 
     Returns
     -------
