@@ -22,7 +22,7 @@ Tasks (choices ours, not the paper's):
   over x, y in -1:0.02:1, z in -0.5:0.01:0.5.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 20 minutes on 2 cores), or
+so that the run measures the searches, not the dynamics; about 10 minutes on 2 cores), or
 ``--quick`` for a smoke run.
 """
 
