@@ -79,6 +79,9 @@ def test_starts_find_a_narrow_basin_the_lattice_misses() -> None:
     for seed in range(6):
         found = run_search("auto", hole, space, seed=seed, max_exhaustive=0, starts=starts)
         assert found.evaluations <= 500 and found.info["starts"] == 2
+        assert found.info["why"].startswith(
+            "coarse-to-fine (first from the cheapest 2 of the 2 starts given)"
+        )
         np.testing.assert_array_equal(found.best_indices, truth.best_indices)
         assert neighbourhood_is_no_better(truth.cost_map, found.best_indices, 2)
         missed += run_search("auto", hole, space, seed=seed, max_exhaustive=0).best_cost > truth.best_cost

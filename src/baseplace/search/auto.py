@@ -160,7 +160,7 @@ def run(
             limit = int(rate * EXHAUSTIVE_SECONDS) if np.isfinite(rate) else space.size
         info.update(max_exhaustive=limit, rate_bases_per_s=rate)
         info["path"] = "exhaustive" if space.size <= limit else "portfolio"
-        info["why"] = _why(space.size, limit, rate)
+        info["why"] = _why(space.size, limit, rate, info["starts"])
         if info["path"] == "exhaustive":
             cache.set_budget(None)
             for indices in space.all_indices(chunk):
@@ -192,8 +192,9 @@ def _hints(space: SearchSpace, starts: ArrayLike | None) -> IntArray | None:
     return indices
 
 
-def _why(size: int, limit: int, rate: float | None) -> str:
-    """One sentence: which path was chosen for a space of ``size`` bases, and why."""
+def _why(size: int, limit: int, rate: float | None, starts: int = 0) -> str:
+    """One sentence: which path was chosen for a space of ``size`` bases (with ``starts`` given),
+    and why."""
     if rate is None:
         bound = f"--max-exhaustive {limit}"
     else:
@@ -203,7 +204,11 @@ def _why(size: int, limit: int, rate: float | None) -> str:
         )
     if size <= limit:
         return f"exhaustive: the space's {size:,} bases are within {bound}"
-    return f"coarse-to-fine, DE and a local check: the space's {size:,} bases are more than {bound}"
+    searches = "coarse-to-fine"
+    if starts:
+        first = min(starts, coarse_to_fine.HINTS)
+        searches += f" (first from the cheapest {first} of the {starts} starts given)"
+    return f"{searches}, DE and a local check: the space's {size:,} bases are more than {bound}"
 
 
 def _portfolio(
