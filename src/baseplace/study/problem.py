@@ -34,7 +34,7 @@ def beneath_targets(task: Task, space: SearchSpace, human: ArrayLike) -> FloatAr
     For an arm whose first joint turns about the vertical through its base, a base beneath a
     target puts that axis close to the target: the arm reaches it with the first joint at
     almost any angle, and the cycle need not turn that joint much for it. Such bases are often
-    the cheapest, in a basin a few centimetres across that a coarse lattice of the space misses
+    the cheapest, in a basin about 0.1 m across that a coarse lattice of the space misses
     (3 of the 20 random plane tasks of ``benchmarks/bench_search.py``).
 
     Parameters
