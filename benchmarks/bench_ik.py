@@ -13,8 +13,9 @@ solvers add two 4x4 products per pose and a wrap of the angles to the closed for
 
 Then the numeric IK of the arms of ``example-robot-data`` that have no closed form: ``--numeric``
 poses each (FK of random joints inside the limits, so every pose is reachable), solved on every
-configuration in one batched call; it prints the time per pose (the best of ``--repeat``) and the
-share of poses with at least one solution. ``tests/test_ik_suite.py`` checks those solutions
+configuration in one batched call; it prints the time per pose (the best of ``--repeat``, so the
+seed tables' one-off build, about 0.1 s per set of limits, is left out) and the share of poses
+with at least one solution. ``tests/test_ik_suite.py`` checks those solutions
 against Pinocchio. Prints only; asserts nothing. Run ``python benchmarks/bench_ik.py``.
 """
 

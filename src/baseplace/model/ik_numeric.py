@@ -30,23 +30,26 @@ configuration (``j3=+45deg front-up-noflip``), so ``configuration: auto`` picks 
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
-from ..kernels.ik_levenberg import solve_from_starts
+from ..kernels.ik_levenberg import chain_reach, solve_from_starts
 from ..kernels.kinematics import forward_kinematics
 from ..kernels.reasons import Reason
 from ..kernels.spatial import homogeneous, wrap_angle
 from .ik_closed import TOOL_DOWN
+from .ik_seeds import PER_BRANCH, TABLE_SIZE, SeedTable, on_bounds, one_turn
 
 #: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
 #: (within a turn) either side of its middle (or of 0 when the range holds 0).
 SELF_MOTION_SAMPLES = (0.0, -0.25, 0.25, -0.5, 0.5)
 _PARALLEL = 1e-6  # |z_a x z_b| below this: the axes are parallel
 _CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
+_TABLE_SALT = 1000  # seeds the tables' draws apart from the random starts'
 
 
 @dataclass(frozen=True)
@@ -131,9 +134,11 @@ class Branches:
 class NumericIK:
     """Numeric IK inside the joint limits, one configuration per branch (and held self-motion angle).
 
-    Build it with :meth:`for_chain`. Without ``near``, every seeded start is refined and each
-    configuration keeps the first converged solution (in start order) on its branch; a target none
-    of the starts reaches is tried again from :attr:`retry_starts` more. With ``near`` (the previous
+    Build it with :meth:`for_chain`. Without ``near``, each target is refined from the starts of
+    a :class:`~baseplace.model.ik_seeds.SeedTable` (the table's tool poses nearest the target, on
+    every branch) and :attr:`n_starts` seeded random ones, and each configuration keeps the first
+    converged solution (in start order) on its branch; a target none of the starts reaches is tried
+    again from :attr:`retry_starts` more. With ``near`` (the previous
     point of a move), each configuration is refined from its own previous solution and must stay on
     its branch, so a configuration is one branch along the whole cycle.
 
@@ -147,27 +152,40 @@ class NumericIK:
     free_values : tuple of float
         Its held angles [rad], one set of configurations each; NaN for the set where it is free.
     n_starts, retry_starts, max_iterations, seed : int
-    held_starts : int
-        Starts for a held angle its neighbour's solutions do not reach (the free set is the
-        fallback for those).
+    held_starts, held_per_branch : int
+        Random starts, and table starts per branch, for a held angle its neighbour's solutions
+        do not reach (the free set is the fallback for those).
     retry_iterations : int
         Iterations of each retry start: a pose none of the first starts reaches is often one that
         converges slowly.
+    table_starts : bool
+        Start from the seed tables (False: random starts only, as in earlier versions).
     """
 
     limits: FloatArray
     branches: Branches
     free_joint: int | None = None
     free_values: tuple[float, ...] = ()
-    n_starts: int = 64
+    n_starts: int = 8
     retry_starts: int = 128
-    held_starts: int = 16
+    held_starts: int = 4
+    held_per_branch: int = 1
     retry_iterations: int = 100
     max_iterations: int = 40
     seed: int = 0
+    table_starts: bool = True
+    # the seed tables, built on first use per chain geometry, set of limits and target kind
+    _tables: dict[bytes, SeedTable] = field(default_factory=dict, repr=False, compare=False)
+
+    def __getstate__(self) -> dict[str, object]:
+        # a pickled solver (sent to a Dask worker) leaves its tables behind: rebuilt there
+        return {**self.__dict__, "_tables": {}}
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
 
     @classmethod
-    def for_chain(cls, chain: Chain, limits: FloatArray, **options: int) -> NumericIK:
+    def for_chain(cls, chain: Chain, limits: FloatArray, **options: Any) -> NumericIK:
         """The solver of a chain with these joint ranges (``options``: ``n_starts`` ...)."""
         n = chain.n_joints
         limits = np.array(limits, dtype=float)
@@ -233,6 +251,54 @@ class NumericIK:
         high = np.where(given_high, limits[:, 1], low + 2 * reach)
         return rng.uniform(low, high, size=(count, len(low)))
 
+    def _table(self, chain: Chain, limits: FloatArray, pose: bool, salt: int) -> SeedTable:
+        """The seed table of this chain's geometry, set of limits and kind of target (built once;
+        the same for the same arguments, so two threads that build it at once agree)."""
+        geometry = (
+            chain.joint_offset,
+            chain.joint_rotation,
+            chain.joint_translation,
+            chain.joint_type,
+            chain.tool_rotation,
+            chain.tool_translation,
+            limits,
+        )
+        key = b"".join(np.ascontiguousarray(a).tobytes() for a in geometry) + bytes([pose, salt])
+        table = self._tables.get(key)
+        if table is None:
+            q = self._starts(chain, TABLE_SIZE, one_turn(chain.joint_type, limits), _TABLE_SALT + salt)
+            on_bounds(q, limits, np.random.default_rng([self.seed, _TABLE_SALT + salt, 1]))
+            tool = forward_kinematics(chain, q).tool
+            reach, _ = chain_reach(chain, limits)
+            table = SeedTable.build(
+                q,
+                tool if pose else tool[:, :3, 3],
+                self.branches.code(chain, q),
+                len(self.branches.names),
+                reach,
+            )
+            self._tables[key] = table
+        return table
+
+    def _first_starts(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        set_index: int,
+        count: int,
+        salt: int,
+        per_branch: int = PER_BRANCH,
+    ) -> FloatArray:
+        """A first round's starts (T, S, n) for targets (T, 3 | 4, 4): the seed table's (unless
+        :attr:`table_starts` is off), then ``count`` seeded random ones."""
+        random = self._starts(chain, count, limits, salt)
+        random = np.broadcast_to(random, (len(targets), *random.shape))
+        if not self.table_starts:
+            return random
+        table = self._table(chain, limits, targets.ndim == 3, set_index)
+        return np.concatenate([table.starts(targets, per_branch), random], axis=1)
+
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
     ) -> tuple[FloatArray, NDArray[np.int64]]:
@@ -263,12 +329,14 @@ class NumericIK:
                 # the first set and the free one search widely; the other held angles have the
                 # free set as their fallback
                 held = s > 0 and self.free_joint is not None and np.isfinite(self.free_values[s])
-                starts = self._starts(chain, self.held_starts if held else self.n_starts, limits, 2 * s)
+                count, per_branch = (
+                    (self.held_starts, self.held_per_branch) if held else (self.n_starts, PER_BRANCH)
+                )
                 self._take(
                     chain,
                     flat,
                     limits,
-                    np.broadcast_to(starts, (len(lost), *starts.shape)),
+                    self._first_starts(chain, flat[lost], limits, s, count, 2 * s, per_branch),
                     lost,
                     q[:, cols],
                     found[:, cols],
@@ -357,25 +425,23 @@ class NumericIK:
         :attr:`retry_starts` more for a target none of those reach."""
         todo = np.flatnonzero(~found.all(axis=1))
         rounds: tuple[int, ...] = (self.n_starts, self.retry_starts)
+        per_branch = PER_BRANCH
         if seeds is not None:
             self._take(chain, targets, limits, seeds[todo], todo, q, found)
             todo = todo[~found[todo].any(axis=1)]
             # a held angle has the free set as its fallback, which searches as widely as the first
             if np.isfinite(self.free_values[salt]):
-                rounds = (self.held_starts,)
+                rounds, per_branch = (self.held_starts,), self.held_per_branch
+        elif self.free_joint is not None:
+            rounds = (self.n_starts,)  # the first held angle: the free set is its fallback too
         for round_, count in enumerate(rounds):
-            if len(todo) == 0 or count == 0:
+            if len(todo) == 0:
                 break
-            starts = self._starts(chain, count, limits, 2 * salt + round_)
-            iterations = self.max_iterations if round_ == 0 else self.retry_iterations  # hard poses
-            self._take(
-                chain,
-                targets,
-                limits,
-                np.broadcast_to(starts, (len(todo), *starts.shape)),
-                todo,
-                q,
-                found,
-                iterations,
-            )
+            if round_ == 0:
+                starts = self._first_starts(chain, targets[todo], limits, salt, count, 2 * salt, per_branch)
+            else:  # hard poses: more random starts, iterated longer
+                random = self._starts(chain, count, limits, 2 * salt + round_)
+                starts = np.broadcast_to(random, (len(todo), *random.shape))
+            iterations = self.max_iterations if round_ == 0 else self.retry_iterations
+            self._take(chain, targets, limits, starts, todo, q, found, iterations)
             todo = todo[~found[todo].any(axis=1)]  # nothing found at all: more starts
