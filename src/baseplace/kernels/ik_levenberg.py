@@ -167,20 +167,9 @@ def tool_error(
 
 
 @numba.njit(cache=True, nogil=True)
-def damped_step(
-    jac: FloatArray,
-    err: FloatArray,
-    rows: int,
-    damping: float,
-    step: FloatArray,
-    free: NDArray[np.bool_],
-    a: FloatArray,
-    y: FloatArray,
-) -> None:
-    """``step = J^T (J J^T + damping I)^-1 err`` with the first ``rows`` rows of ``jac`` and only
-    the columns of the ``free`` joints (the others get no step), by a Cholesky factorisation of
-    the rows x rows system (at most 6 x 6), for any number of joints (``a`` (6, 6) and ``y`` (6,)
-    are workspace)."""
+def normal_matrix(jac: FloatArray, rows: int, damping: float, free: NDArray[np.bool_], a: FloatArray) -> None:
+    """The lower triangle of ``J J^T + damping I`` into ``a[0]`` (``a`` (2, 6, 6)), with the first
+    ``rows`` rows of ``jac`` and only the columns of the ``free`` joints."""
     n = jac.shape[1]
     for i in range(rows):
         for j in range(i + 1):
@@ -188,31 +177,47 @@ def damped_step(
             for k in range(n):
                 if free[k]:
                     s += jac[i, k] * jac[j, k]
-            a[i, j] = s
-        a[i, i] += damping
-    # Cholesky, lower triangle in place, with the diagonal's reciprocals on the diagonal: the
-    # solves then multiply, and one division per column is left on the critical path
+            a[0, i, j] = s
+        a[0, i, i] += damping
+
+
+@numba.njit(cache=True, nogil=True)
+def damped_step(
+    jac: FloatArray,
+    err: FloatArray,
+    rows: int,
+    step: FloatArray,
+    free: NDArray[np.bool_],
+    a: FloatArray,
+    y: FloatArray,
+) -> None:
+    """``step = J^T (J J^T + damping I)^-1 err`` from the normal matrix in ``a[0]``
+    (:func:`normal_matrix`), by a Cholesky factorisation into ``a[1]`` (at most 6 x 6), for any
+    number of joints; the joints that are not ``free`` get no step (``y`` (6,) is workspace)."""
+    n = jac.shape[1]
+    # Cholesky, lower triangle, with the diagonal's reciprocals on the diagonal: the solves then
+    # multiply, and one division per column is left on the critical path
     for j in range(rows):
-        s = a[j, j]
+        s = a[0, j, j]
         for k in range(j):
-            s -= a[j, k] * a[j, k]
+            s -= a[1, j, k] * a[1, j, k]
         inverse = 1.0 / math.sqrt(max(s, 1e-300))
-        a[j, j] = inverse
+        a[1, j, j] = inverse
         for i in range(j + 1, rows):
-            s = a[i, j]
+            s = a[0, i, j]
             for k in range(j):
-                s -= a[i, k] * a[j, k]
-            a[i, j] = s * inverse
+                s -= a[1, i, k] * a[1, j, k]
+            a[1, i, j] = s * inverse
     for i in range(rows):
         s = err[i]
         for k in range(i):
-            s -= a[i, k] * y[k]
-        y[i] = s * a[i, i]
+            s -= a[1, i, k] * y[k]
+        y[i] = s * a[1, i, i]
     for i in range(rows - 1, -1, -1):
         s = y[i]
         for k in range(i + 1, rows):
-            s -= a[k, i] * y[k]
-        y[i] = s * a[i, i]
+            s -= a[1, k, i] * y[k]
+        y[i] = s * a[1, i, i]
     for k in range(n):
         s = 0.0
         if free[k]:
@@ -240,17 +245,22 @@ def bounded_step(
     again without them. Clipping such a joint after the step instead would throw away the part
     of the motion the solve gave it, and the rest would no longer reduce the error: on a Panda
     with joint 3 held, random starts then converged 3.5% of the time in 40 iterations, against
-    27% this way."""
+    27% this way. A joint left out takes its column's share out of the normal matrix, which is
+    not built again."""
     n = q.shape[0]
     for k in range(n):
         free[k] = low[k] < high[k]
+    normal_matrix(jac, rows, damping, free, a)
     for _ in range(ACTIVE_SET_PASSES):
-        damped_step(jac, err, rows, damping, step, free, a, y)
+        damped_step(jac, err, rows, step, free, a, y)
         blocked = False
         for k in range(n):
             if free[k] and ((q[k] <= low[k] and step[k] < 0.0) or (q[k] >= high[k] and step[k] > 0.0)):
                 free[k] = False
                 blocked = True
+                for i in range(rows):
+                    for j in range(i + 1):
+                        a[0, i, j] -= jac[i, k] * jac[j, k]
         if not blocked:
             return
 
@@ -274,7 +284,7 @@ def workspace(n: int) -> tuple[np.ndarray, ...]:
         np.empty(n),
         np.empty((n, 6)),
         np.empty((3, 3)),
-        np.empty((6, 6)),
+        np.empty((2, 6, 6)),
         np.empty(6),
         np.empty(n, dtype=np.bool_),
     )
