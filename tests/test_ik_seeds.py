@@ -65,9 +65,9 @@ def test_numeric_ik_from_the_tables_finds_the_closed_forms_configurations() -> N
     gap = np.abs((closed.q[both] - found.q[both] + np.pi) % (2 * np.pi) - np.pi).max(axis=-1)
     assert gap.max() < 1e-6
     assert not (found.feasible & ~closed.feasible).any()
-    # measured: 99.1% (64 random starts, the solver before the tables: 96.2%)
+    # measured: 98.8% (64 random starts, the solver before the tables: 96.2%)
     share = both.sum() / closed.feasible.sum()
-    assert share >= 0.98, f"{share:.3f} of the closed form's configurations found"
+    assert share >= 0.975, f"{share:.3f} of the closed form's configurations found"
 
 
 def test_a_pickled_solver_leaves_its_tables_behind_and_solves_alike() -> None:

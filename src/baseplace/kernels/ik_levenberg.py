@@ -300,10 +300,12 @@ def refine(
     high: FloatArray,
     arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
     max_iterations: int,
+    stall_iterations: int,
     work: tuple[np.ndarray, ...],
 ) -> bool:
     """Levenberg–Marquardt from ``q`` (n,), refined in place inside ``[low, high]``; True when
-    the error ends below :data:`TOLERANCE`. ``work`` is :func:`workspace`."""
+    the error ends below :data:`TOLERANCE`. Given up when the error has not halved in
+    ``stall_iterations`` (see :data:`STALL_ITERATIONS`). ``work`` is :func:`workspace`."""
     offset, place_r, place_p, prismatic, tool_r, tool_p = arrays
     rot, pos, jac, err, new_rot, new_pos, new_jac, new_err, step, trial, axes, m, a, y, free = work
     n = q.shape[0]
@@ -316,7 +318,7 @@ def refine(
     for iteration in range(max_iterations):
         if error < TOLERANCE:
             return True
-        if iteration > 0 and iteration % STALL_ITERATIONS == 0:
+        if iteration > 0 and iteration % stall_iterations == 0:
             if error > 0.5 * checkpoint and error > STALL_ERROR:
                 break
             checkpoint = error
@@ -357,10 +359,12 @@ def _refine_all(
     origin: FloatArray,
     arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
     max_iterations: int,
+    stall_iterations: NDArray[np.int64],
     q: FloatArray,
     converged: NDArray[np.bool_],
 ) -> None:
-    """Every start (T, S, n) of every target (T) refined; a NaN start is skipped."""
+    """Every start (T, S, n) of every target (T) refined, start s given up when stalled for
+    ``stall_iterations[s]``; a NaN start is skipped."""
     for t in numba.prange(targets_p.shape[0]):
         distance = 0.0
         for a in range(3):
@@ -376,7 +380,16 @@ def _refine_all(
             if out_of_reach or not finite:
                 continue
             converged[t, s] = refine(
-                q[t, s], targets_r[t], targets_p[t], rows, low, high, arrays, max_iterations, work
+                q[t, s],
+                targets_r[t],
+                targets_p[t],
+                rows,
+                low,
+                high,
+                arrays,
+                max_iterations,
+                stall_iterations[s],
+                work,
             )
 
 
@@ -403,6 +416,7 @@ def solve_from_starts(
     starts: FloatArray,
     limits: FloatArray,
     max_iterations: int = 100,
+    stall_iterations: int | NDArray[np.int64] = STALL_ITERATIONS,
 ) -> tuple[FloatArray, NDArray[np.bool_]]:
     """Refine every start of every target inside the joint limits.
 
@@ -416,6 +430,8 @@ def solve_from_starts(
     limits : ndarray, shape (n, 2)
         ``[low, high]`` per joint; infinite for an unlimited joint.
     max_iterations : int
+    stall_iterations : int or ndarray of int, shape (S,)
+        Per start: the iterations in which it must halve its error (see :data:`STALL_ITERATIONS`).
 
     Returns
     -------
@@ -441,6 +457,7 @@ def solve_from_starts(
     )
     q = np.empty(starts.shape)
     converged = np.empty(starts.shape[:2], dtype=np.bool_)
+    stall = np.broadcast_to(np.asarray(stall_iterations, dtype=np.int64), starts.shape[1])
     kernel = (
         _refine_parallel if spread(starts.shape[0] * starts.shape[1], PARALLEL_STARTS) else _refine_serial
     )
@@ -455,6 +472,7 @@ def solve_from_starts(
         origin,
         arrays,
         max_iterations,
+        np.ascontiguousarray(stall),
         q,
         converged,
     )

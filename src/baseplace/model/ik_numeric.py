@@ -37,12 +37,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
-from ..kernels.ik_levenberg import chain_reach, solve_from_starts
+from ..kernels.ik_levenberg import STALL_ITERATIONS, chain_reach, solve_from_starts
 from ..kernels.kinematics import forward_kinematics
 from ..kernels.reasons import Reason
 from ..kernels.spatial import homogeneous, wrap_angle
 from .ik_closed import TOOL_DOWN
-from .ik_seeds import PER_BRANCH, TABLE_SIZE, SeedTable, on_bounds, one_turn
+from .ik_seeds import PER_BRANCH, TABLE_SIZE, TABLE_STALL_ITERATIONS, SeedTable, on_bounds, one_turn
 
 #: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
 #: (within a turn) either side of its middle (or of 0 when the range holds 0).
@@ -289,15 +289,18 @@ class NumericIK:
         count: int,
         salt: int,
         per_branch: int = PER_BRANCH,
-    ) -> FloatArray:
-        """A first round's starts (T, S, n) for targets (T, 3 | 4, 4): the seed table's (unless
-        :attr:`table_starts` is off), then ``count`` seeded random ones."""
+    ) -> tuple[FloatArray, NDArray[np.int64]]:
+        """A first round's starts (T, S, n) for targets (T, 3 | 4, 4), and the iterations in which
+        each must halve its error (S,): the seed table's (unless :attr:`table_starts` is off), then
+        ``count`` seeded random ones."""
         random = self._starts(chain, count, limits, salt)
         random = np.broadcast_to(random, (len(targets), *random.shape))
+        stall = np.full(count, STALL_ITERATIONS)
         if not self.table_starts:
-            return random
-        table = self._table(chain, limits, targets.ndim == 3, set_index)
-        return np.concatenate([table.starts(targets, per_branch), random], axis=1)
+            return random, stall
+        table = self._table(chain, limits, targets.ndim == 3, set_index).starts(targets, per_branch)
+        near = np.full(table.shape[1], TABLE_STALL_ITERATIONS)
+        return np.concatenate([table, random], axis=1), np.concatenate([near, stall])
 
     def solve(
         self, chain: Chain, targets: FloatArray, near: FloatArray | None = None
@@ -332,16 +335,9 @@ class NumericIK:
                 count, per_branch = (
                     (self.held_starts, self.held_per_branch) if held else (self.n_starts, PER_BRANCH)
                 )
-                self._take(
-                    chain,
-                    flat,
-                    limits,
-                    self._first_starts(chain, flat[lost], limits, s, count, 2 * s, per_branch),
-                    lost,
-                    q[:, cols],
-                    found[:, cols],
-                    self.retry_iterations,
-                )
+                starts, stall = self._first_starts(chain, flat[lost], limits, s, count, 2 * s, per_branch)
+                iterations = self.retry_iterations
+                self._take(chain, flat, limits, starts, lost, q[:, cols], found[:, cols], iterations, stall)
             found[:, cols] &= had
         q[~found] = np.nan
         reason = np.where(found, Reason.FEASIBLE, Reason.NO_IK_SOLUTION).astype(np.int64)
@@ -392,13 +388,20 @@ class NumericIK:
         q: FloatArray,
         found: NDArray[np.bool_],
         iterations: int | None = None,
+        stall: int | NDArray[np.int64] = STALL_ITERATIONS,
     ) -> None:
         """Refine ``starts`` (R, S, n) of the targets ``rows`` and keep, per branch not found yet,
-        the first converged solution on it (S may be the branches, one start each)."""
+        the first converged solution on it (S may be the branches, one start each); ``stall``
+        as in :func:`~baseplace.kernels.ik_levenberg.solve_from_starts`."""
         if len(rows) == 0 or starts.shape[1] == 0:  # nothing to refine (``held_starts=0``)
             return
         refined, ok = solve_from_starts(
-            chain, targets[rows], np.ascontiguousarray(starts), limits, iterations or self.max_iterations
+            chain,
+            targets[rows],
+            np.ascontiguousarray(starts),
+            limits,
+            iterations or self.max_iterations,
+            stall,
         )
         codes = np.full(ok.shape, -1)
         codes[ok] = self.branches.code(chain, refined[ok])  # FK of the converged starts only
@@ -437,11 +440,13 @@ class NumericIK:
         for round_, count in enumerate(rounds):
             if len(todo) == 0:
                 break
+            stall: int | NDArray[np.int64] = STALL_ITERATIONS
             if round_ == 0:
-                starts = self._first_starts(chain, targets[todo], limits, salt, count, 2 * salt, per_branch)
+                first = self._first_starts(chain, targets[todo], limits, salt, count, 2 * salt, per_branch)
+                starts, stall = first
             else:  # hard poses: more random starts, iterated longer
                 random = self._starts(chain, count, limits, 2 * salt + round_)
                 starts = np.broadcast_to(random, (len(todo), *random.shape))
             iterations = self.max_iterations if round_ == 0 else self.retry_iterations
-            self._take(chain, targets, limits, starts, todo, q, found, iterations)
+            self._take(chain, targets, limits, starts, todo, q, found, iterations, stall)
             todo = todo[~found[todo].any(axis=1)]  # nothing found at all: more starts

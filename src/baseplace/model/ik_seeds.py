@@ -16,9 +16,9 @@ centimetres on these arms).
 
 Measured on 400 random reachable poses of each of six arms of ``example-robot-data``, every
 configuration solved (``benchmarks/bench_ik.py`` gives the times): the Panda's 48
-configurations were found 2,804 times with the tables and 2,676 with the 64 random starts used
-before (2,811 with 256), the xArm7's 4,108 and 3,941; within 3 of the 64 random starts on the
-z1, so100 and TIAGo; 420 against 434 on the PR2. Numeric IK of the UR5e found 99.1% of its closed
+configurations were found 2,801 times with the tables and 2,676 with the 64 random starts used
+before (2,811 with 256), the xArm7's 4,106 and 3,941; within 3 of the 64 random starts on the
+z1, so100 and TIAGo; 420 against 434 on the PR2. Numeric IK of the UR5e found 98.8% of its closed
 form's configurations, against 96.2%. The solver took a half to a fifth of the time.
 """
 
@@ -45,6 +45,11 @@ APPROXIMATION = 1.0
 PARALLEL_QUERIES = 256
 #: Every this many rows of a table has one joint on a bound.
 BOUND_SHARE = 4
+#: Iterations in which a table start must halve its error, or be given up (random starts: 10,
+#: :data:`~baseplace.kernels.ik_levenberg.STALL_ITERATIONS`). A table start with a solution on
+#: its branch converges in a median of 6–7 iterations; on the z1, so100, Panda, xArm7 and TIAGo,
+#: 7 cut the iterations by 6–21% and lost none of the 3,019 branches found (5: 10–36%, 3 lost).
+TABLE_STALL_ITERATIONS = 7
 
 
 def one_turn(joint_type: NDArray[np.int64], limits: FloatArray) -> FloatArray:
