@@ -81,3 +81,16 @@ def test_a_pickled_solver_leaves_its_tables_behind_and_solves_alike() -> None:
     again = dataclasses.replace(numeric, ik=copy).inverse_kinematics(targets)
     np.testing.assert_array_equal(again.q, first.q)
     np.testing.assert_array_equal(again.feasible, first.feasible)
+
+
+def test_a_solver_with_another_seed_builds_its_own_tables() -> None:
+    ur, numeric = numeric_ur()
+    targets = ur.forward_kinematics(np.random.default_rng(14).uniform(-2.5, 2.5, (5, 6))).tool
+    numeric.inverse_kinematics(targets)
+    ik = numeric.ik
+    assert isinstance(ik, NumericIK)
+    other = dataclasses.replace(ik, seed=1)
+    assert other._tables == {} and ik._tables
+    dataclasses.replace(numeric, ik=other).inverse_kinematics(targets)
+    key = next(iter(ik._tables))
+    assert not np.array_equal(other._tables[key].q, ik._tables[key].q)

@@ -138,9 +138,9 @@ class NumericIK:
     a :class:`~baseplace.model.ik_seeds.SeedTable` (the table's tool poses nearest the target, on
     every branch) and :attr:`n_starts` seeded random ones, and each configuration keeps the first
     converged solution (in start order) on its branch; a target none of the starts reaches is tried
-    again from :attr:`retry_starts` more. With ``near`` (the previous
-    point of a move), each configuration is refined from its own previous solution and must stay on
-    its branch, so a configuration is one branch along the whole cycle.
+    again from :attr:`retry_starts` more. With ``near`` (the previous point of a move), each
+    configuration is refined from its own previous solution and must stay on its branch, so a
+    configuration is one branch along the whole cycle.
 
     Attributes
     ----------
@@ -174,8 +174,9 @@ class NumericIK:
     max_iterations: int = 40
     seed: int = 0
     table_starts: bool = True
-    # the seed tables, built on first use per chain geometry, set of limits and target kind
-    _tables: dict[bytes, SeedTable] = field(default_factory=dict, repr=False, compare=False)
+    # the seed tables, built on first use per chain geometry, set of limits and target kind; not
+    # an argument, so that a solver made by dataclasses.replace (another seed) builds its own
+    _tables: dict[bytes, SeedTable] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __getstate__(self) -> dict[str, object]:
         # a pickled solver (sent to a Dask worker) leaves its tables behind: rebuilt there
