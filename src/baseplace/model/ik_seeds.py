@@ -2,8 +2,9 @@
 own poses.
 
 Random starts inside the limits are a poor way to find every branch of a target: on the arms of
-``example-robot-data`` a third or fewer of them converge, after about 17 iterations each, and most
-of those land on a branch already found. The arm's forward kinematics gives starts that are near
+``example-robot-data`` 15–38% of them converge (in a median of 11–12 iterations), the rest run
+about 19 before they are given up, and most of those that converge land on a branch already
+found. The arm's forward kinematics gives starts that are near
 the target instead: :class:`SeedTable` holds :data:`TABLE_SIZE` joint vectors drawn inside the
 limits, each with its tool pose and branch, and for a target returns, on each branch, the
 :data:`PER_BRANCH` entries whose tool poses are nearest the target's. Such a start converges in a
