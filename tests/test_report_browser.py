@@ -138,6 +138,12 @@ def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path,
     assert errors == []
 
 
+#: The 3-D view's drawing-buffer pixels per CSS pixel (plotly's default would be 2 on any screen).
+GL_PIXELS_PER_CSS_PIXEL = (
+    "() => { const c = document.querySelector('#cell-3d canvas'); return c.width / c.clientWidth; }"
+)
+
+
 def test_example3s_report_size_and_opening_time(browser: Browser, tmp_path: Path) -> None:
     page_file = _report(tmp_path, "example3.yaml")
     size_mb = page_file.stat().st_size / 1e6
@@ -146,7 +152,14 @@ def test_example3s_report_size_and_opening_time(browser: Browser, tmp_path: Path
         page, errors, seconds = _open(browser, page_file)
         times.append(seconds)
         assert errors == []
+        assert page.evaluate(GL_PIXELS_PER_CSS_PIXEL) == 1.0
         page.close()
+    # a high-density screen gets the 3-D view at its own resolution, no less
+    dense = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=2)
+    dense.goto(page_file.as_uri())
+    dense.wait_for_function(ALL_DRAWN, arg=list(PLOT_IDS), timeout=60_000)
+    assert dense.evaluate(GL_PIXELS_PER_CSS_PIXEL) == 2.0
+    dense.close()
     MEASURED.append(
         f"Example 3's report (40,401-base map): {size_mb:.1f} MB, opened with every plot drawn in "
         f"{np.median(times):.2f} s (median of 3; {min(times):.2f}-{max(times):.2f} s)"

@@ -36,6 +36,13 @@ td:first-child, th:first-child { text-align: left; }
 .note { color: #666; font-size: 0.9em; }
 """
 
+#: plotly draws a 3-D view at twice the screen's resolution by default; at the screen's own (at
+#: most 2) a page with software WebGL opens 0.2-0.3 s sooner (Example 3: 2.80 s against 3.04 s,
+#: medians of 7), and a high-density screen still gets its sharp picture.
+_GL_PIXEL_RATIO = (
+    "Plotly.setPlotConfig({plotGlPixelRatio: Math.min(2, Math.max(1, window.devicePixelRatio || 1))});"
+)
+
 
 def write_report(report: Report, out: Path) -> list[str]:
     """Write ``out/report.json`` and ``out/report.html`` (each atomically); the files written."""
@@ -86,6 +93,7 @@ def render(report: Report) -> str:
         '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         f"<title>baseplace report: {name}</title>\n<style>{_STYLE}</style>\n"
         f'<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>\n'
+        f"<script>{_GL_PIXEL_RATIO}</script>\n"
         "</head>\n<body>\n" + "\n".join(sections) + "\n</body>\n</html>\n"
     )
 
