@@ -3,12 +3,14 @@
 A move's joint path ``q(u) = q0 + delta s(u)`` is checked by conservative advancement, feature by
 feature (a capsule against the cell, or a pair of capsules; :mod:`.contact` measures them): if a
 feature's distance at both ends of an interval of the path is ``d0, d1`` and its two sides cannot
-approach each other by more than ``L`` along the interval, its distance anywhere inside is at
-least ``min(d0, d1) - L / 2``. An interval where that bound is below a feature's margin (the
-clearance; 0 between links) is split in two, where the path is halfway, until the bound passes,
-a sample comes closer than the margin (a contact), or ``L`` is within :func:`resolution` (twice
-the margin, at least :data:`RESOLUTION_M`: both ends pass, so the feature cannot come nearer than
-its margin less half of that, i.e. never into contact). ``L`` is the sum over joints of the
+approach each other (or part) by more than ``L`` along the interval, its distance anywhere inside
+is at least ``(d0 + d1 - L) / 2``: at a share ``s`` of the travel it is at least ``d0 - s L`` and
+at least ``d1 - (1 - s) L``, and the larger of two numbers is at least their mean. An interval
+where that bound is below a feature's margin (the clearance; 0 between links) is split in two,
+where the path is halfway, until the bound passes, a sample comes closer than the margin (a
+contact), or ``L`` is within :func:`resolution` (twice the margin, at least :data:`RESOLUTION_M`:
+both ends pass, so the feature cannot come nearer than its margin less half of that, i.e. never
+into contact). ``L`` is the sum over joints of the
 joint's travel along the interval times :func:`motion_weights`, so no sampling step has to be
 guessed.
 
@@ -81,12 +83,14 @@ def _yaw_frame(base: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 
 @numba.njit(cache=True, nogil=True)
-def _failing(d0: FloatArray, d1: FloatArray, travel: FloatArray, margin: FloatArray) -> int:
-    """The first feature not settled on an interval, or -1: ends ``d0, d1`` and the most its two
-    sides can approach each other along it, ``travel`` (F,). A feature is settled when it cannot
-    come closer than its margin inside, or when its travel is within :func:`resolution`."""
+def _failing(distance: FloatArray, s0: int, s1: int, travel: FloatArray, margin: FloatArray) -> int:
+    """The first feature not settled on an interval, or -1: the feature distances at its ends
+    (slots ``s0, s1`` of ``distance``) and the most its two sides can approach each other along
+    it, ``travel`` (F,). A feature is settled when it cannot come closer than its margin inside,
+    or when its travel is within :func:`resolution`."""
     for f in range(travel.shape[0]):
-        if min(d0[f], d1[f]) - 0.5 * travel[f] < margin[f] and travel[f] > resolution(margin[f]):
+        lowest = 0.5 * (distance[s0, f] + distance[s1, f] - travel[f])
+        if lowest < margin[f] and travel[f] > resolution(margin[f]):
             return f
     return -1
 
@@ -108,21 +112,22 @@ def _measure(
     distance, nearest, lazy, bounded, ends = store
     n_capsules = ends.shape[1]
     pairs = cell[6]
+    at = ends[slot]
     if refine >= 0:
         c = refine
         distance[slot, c], nearest[slot, c], bounded[slot, c] = capsule_distance(
-            c, ends[slot], radius, on_floor, cell, np.inf, margin[c] + EXACT_BAND_M, inside_too, hints[c]
+            c, at, radius, on_floor, cell, np.inf, margin[c] + EXACT_BAND_M, inside_too, hints
         )
         lazy[slot, c] = False
         return
     for c in range(n_capsules):
         sure = margin[c] + EXACT_BAND_M
         distance[slot, c], nearest[slot, c], bounded[slot, c] = capsule_distance(
-            c, ends[slot], radius, on_floor, cell, sure, sure, inside_too, hints[c]
+            c, at, radius, on_floor, cell, sure, sure, inside_too, hints
         )
         lazy[slot, c] = bounded[slot, c]
     for s in range(pairs.shape[0]):
-        distance[slot, n_capsules + s] = pair_distance(ends[slot], radius, pairs[s, 0], pairs[s, 1])
+        distance[slot, n_capsules + s] = pair_distance(at, radius, pairs[s, 0], pairs[s, 1])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -265,7 +270,7 @@ def cycle_clearance(
                 travel[f] = share * sweep[f]
             split = False
             while k1 - k0 >= 2:
-                f = _failing(store[0][s0], store[0][s1], travel, margin)
+                f = _failing(store[0], s0, s1, travel, margin)
                 if f < 0:
                     break
                 if f < n_capsules and (store[2][s0, f] or store[2][s1, f]):

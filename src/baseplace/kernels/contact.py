@@ -9,11 +9,22 @@ can avoid.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
 from .chain import PRISMATIC, FloatArray
-from .distance import point_shape_distance, segment_segment_distance, segment_shape_distance, to_frame
+from .distance import (
+    Vec,
+    circumradius,
+    point_segment_distance_v,
+    point_shape_distance_v,
+    segment_segment_distance_v,
+    segment_shape_distance,
+    segment_shape_distance_v,
+    to_frame,
+)
 from .mesh import Tree, segment_solid_distance
 
 #: Distances within this of a feature's margin are always exact [m]; beyond it a cheap lower
@@ -98,11 +109,19 @@ def capsule_ends(
 
 
 @numba.njit(cache=True, nogil=True)
-def _into_frame(rotation: FloatArray, translation: FloatArray, p: FloatArray, out: FloatArray) -> None:
-    """:func:`~.distance.to_frame` into ``out`` (3,): no allocation at every sample."""
-    x, y, z = p[0] - translation[0], p[1] - translation[1], p[2] - translation[2]
-    for i in range(3):
-        out[i] = rotation[0, i] * x + rotation[1, i] * y + rotation[2, i] * z
+def _in_frame(rotation: FloatArray, translation: FloatArray, o: int, p: Vec) -> Vec:
+    """The world point ``p`` in obstacle ``o``'s frame (:func:`~.distance.to_frame`, on tuples)."""
+    x, y, z = p[0] - translation[o, 0], p[1] - translation[o, 1], p[2] - translation[o, 2]
+    return (
+        rotation[o, 0, 0] * x + rotation[o, 1, 0] * y + rotation[o, 2, 0] * z,
+        rotation[o, 0, 1] * x + rotation[o, 1, 1] * y + rotation[o, 2, 1] * z,
+        rotation[o, 0, 2] * x + rotation[o, 1, 2] * y + rotation[o, 2, 2] * z,
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def _end(ends: FloatArray, c: int, k: int) -> Vec:
+    return (ends[c, k, 0], ends[c, k, 1], ends[c, k, 2])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -121,54 +140,69 @@ def capsule_distance(
     (if ``on_floor[c]``), what it nears (an obstacle's index, :data:`FLOOR` or :data:`NOTHING`),
     and whether the distance is only a lower bound.
 
-    Each obstacle is first bounded by the sphere that holds the capsule: it is left out when that
-    bound is beyond the best so far, and the bound stands in for the distance when it is at least
-    ``sure``. Otherwise the distance is exact (for a mesh, exact up to ``exact_below`` and
-    bounded beyond: :func:`.mesh.segment_mesh_distance`). A mesh's distance is to its surface;
-    ``inside_too`` also asks whether the capsule lies inside it (negative): along a path whose
-    samples pass, no capsule crosses a surface, so one that starts outside stays out. ``hints``
-    (O,) holds the capsule's nearest triangle of each mesh at the last call (-1: none).
+    Each obstacle is first bounded from below twice over, cheaply: by the segment's distance from
+    the obstacle's centre less the obstacle's circumradius, and by the obstacle's distance from
+    the capsule's centre less the capsule's half length. It is left out when the bound is beyond
+    the best so far, and the bound stands in for the distance when it is at least ``sure``.
+    Otherwise the distance is exact (for a mesh, exact up to ``exact_below`` and bounded beyond:
+    :func:`.mesh.segment_mesh_distance`). A mesh's distance is to its surface; ``inside_too``
+    also asks whether the capsule lies inside it (negative): along a path whose samples pass, no
+    capsule crosses a surface, so one that starts outside stays out. ``hints`` (C, O) holds each
+    capsule's nearest triangle of each mesh at the last call (-1: none).
     """
-    kind, size, rotation, translation, active, floor_z, _, root, vertices, triangles, tree = cell
+    kind, size, rotation, translation, active, floor_z, _, root, _, _, _ = cell
     best, code, bounded = np.inf, NOTHING, False
+    r = radius[c]
+    e0, e1 = _end(ends, c, 0), _end(ends, c, 1)
     if on_floor[c] and np.isfinite(floor_z):
-        best, code = min(ends[c, 0, 2], ends[c, 1, 2]) - floor_z - radius[c], FLOOR
-    local = np.empty((3, 3))  # the capsule's ends and centre in an obstacle's frame
-    half = 0.0
-    for k in range(3):
-        local[2, k] = 0.5 * (ends[c, 0, k] + ends[c, 1, k])
-        half += (ends[c, 1, k] - ends[c, 0, k]) ** 2
-    reach = 0.5 * np.sqrt(half) + radius[c]
+        best, code = min(e0[2], e1[2]) - floor_z - r, FLOOR
+    centre = (0.5 * (e0[0] + e1[0]), 0.5 * (e0[1] + e1[1]), 0.5 * (e0[2] + e1[2]))
+    reach = 0.5 * math.sqrt((e1[0] - e0[0]) ** 2 + (e1[1] - e0[1]) ** 2 + (e1[2] - e0[2]) ** 2) + r
     for o in range(kind.shape[0]):
         if not active[o]:
             continue
-        rot, pos = rotation[o], translation[o]
-        _into_frame(rot, pos, local[2], local[0])
-        bound = point_shape_distance(kind[o], size[o], local[0]) - reach
+        shape = (size[o, 0], size[o, 1], size[o, 2])
+        middle = (translation[o, 0], translation[o, 1], translation[o, 2])
+        bound = point_segment_distance_v(middle, e0, e1) - circumradius(kind[o], shape) - r
+        if bound >= best:
+            continue
+        local_centre = _in_frame(rotation, translation, o, centre)
+        bound = max(bound, point_shape_distance_v(kind[o], shape, local_centre) - reach)
         if bound >= best:
             continue
         if bound >= sure:
             best, code, bounded = bound, o, True
             continue
-        _into_frame(rot, pos, ends[c, 0], local[0])
-        _into_frame(rot, pos, ends[c, 1], local[1])
+        a, b = _in_frame(rotation, translation, o, e0), _in_frame(rotation, translation, o, e1)
         if root[o] >= 0:  # nothing nearer than the best so far, or than sure, is worth finding
-            far, below = min(best, sure) + radius[c], exact_below + radius[c]
-            mesh = (vertices, triangles, tree, root[o])
-            d = segment_solid_distance(local[0], local[1], *mesh, inside_too, far, below, hints, o)
-            if d - radius[c] < best:
-                best, code, bounded = d - radius[c], o, d >= below  # at far: nothing nearer
+            far, below = min(best, sure) + r, exact_below + r
+            d = _mesh_distance(a, b, cell, o, inside_too, far, below, hints[c])
+            if d - r < best:
+                best, code, bounded = d - r, o, d >= below  # at far: nothing nearer
             continue
-        d = segment_shape_distance(kind[o], size[o], local[0], local[1])[0]
-        if d - radius[c] < best:
-            best, code, bounded = d - radius[c], o, False
+        d = segment_shape_distance_v(kind[o], shape, a, b)[0]
+        if d - r < best:
+            best, code, bounded = d - r, o, False
     return best, code, bounded
+
+
+@numba.njit(cache=True, nogil=True)
+def _mesh_distance(
+    a: Vec, b: Vec, cell: CellArrays, o: int, inside_too: bool, far: float, below: float, hints: np.ndarray
+) -> float:
+    """:func:`.mesh.segment_solid_distance` of the segment ``a``-``b`` (in the frame of mesh
+    obstacle ``o``)."""
+    _, _, _, _, _, _, _, root, vertices, triangles, tree = cell
+    mesh = (vertices, triangles, tree, root[o])
+    return segment_solid_distance(a, b, *mesh, inside_too, far, below, hints, o)
 
 
 @numba.njit(cache=True, nogil=True)
 def pair_distance(ends: FloatArray, radius: FloatArray, c1: int, c2: int) -> float:
     """Distance between capsules ``c1`` and ``c2`` (negative where they overlap)."""
-    d = segment_segment_distance(ends[c1, 0], ends[c1, 1], ends[c2, 0], ends[c2, 1])[0]
+    d = segment_segment_distance_v(
+        _end(ends, c1, 0), _end(ends, c1, 1), _end(ends, c2, 0), _end(ends, c2, 1)
+    )[0]
     return float(d - radius[c1] - radius[c2])
 
 
@@ -248,8 +282,8 @@ def feature_distances(
     each capsule nears."""
     pairs = cell[6]
     n_capsules = ends.shape[0]
+    no_hints = np.full((n_capsules, cell[0].shape[0]), -1, dtype=np.int64)
     for c in range(n_capsules):
-        no_hints = np.full(cell[0].shape[0], -1, dtype=np.int64)
         distance[c], nearest[c], _ = capsule_distance(
             c, ends, radius, on_floor, cell, np.inf, np.inf, False, no_hints
         )

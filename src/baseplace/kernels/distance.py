@@ -31,6 +31,10 @@ _GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)  # interior points sit at this fraction o
 _TOLERANCE = 1e-8  # m: the search stops once the bracket is this short along the segment
 _MAX_ITERATIONS = 80  # 0.618^80 ~ 2e-17: reached only by segments longer than ~5e6 m
 _POINT = 1e-24  # m^2: a segment shorter than 1e-12 m is a point; its direction is noise
+#: A point or a size as three floats. The loops that run at every sample take these, not arrays:
+#: each slice of an array costs two atomic reference counts, which made a capsule's distance to
+#: ten primitives 2.7x slower than the arithmetic.
+Vec = tuple[float, float, float]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -55,12 +59,19 @@ def _check_kind(kind: int) -> None:
 
 
 @numba.njit(cache=True, nogil=True)
-def _point_distance(kind: int, size: FloatArray, x: float, y: float, z: float) -> float:
+def vec(p: FloatArray) -> Vec:
+    """An array's first three entries as a :data:`Vec`."""
+    return (p[0], p[1], p[2])
+
+
+@numba.njit(cache=True, nogil=True)
+def point_shape_distance_v(kind: int, size: Vec, p: Vec) -> float:
+    """:func:`point_shape_distance` on :data:`Vec` tuples, for a valid ``kind`` (not checked)."""
     if kind == BOX:
-        return _box(size[0], size[1], size[2], x, y, z)
+        return _box(size[0], size[1], size[2], p[0], p[1], p[2])
     if kind == SPHERE:
-        return math.sqrt(x * x + y * y + z * z) - float(size[0])
-    return _cylinder(size[0], size[1], x, y, z)
+        return math.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - size[0]
+    return _cylinder(size[0], size[1], p[0], p[1], p[2])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -83,14 +94,33 @@ def point_shape_distance(kind: int, size: FloatArray, p: FloatArray) -> float:
         surface if inside. Convex and 1-Lipschitz in ``p``.
     """
     _check_kind(kind)
-    return _point_distance(kind, size, p[0], p[1], p[2])
+    return point_shape_distance_v(kind, vec(size), vec(p))
 
 
 @numba.njit(cache=True, nogil=True)
-def _along(
-    kind: int, size: FloatArray, a: tuple[float, float, float], d: tuple[float, float, float], u: float
-) -> float:
-    return _point_distance(kind, size, a[0] + u * d[0], a[1] + u * d[1], a[2] + u * d[2])
+def circumradius(kind: int, size: Vec) -> float:
+    """The radius of the least sphere about a shape's centre that holds it [m]."""
+    if kind == SPHERE:
+        return size[0]
+    if kind == CYLINDER:
+        return math.sqrt(size[0] * size[0] + size[1] * size[1])
+    return math.sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2])
+
+
+@numba.njit(cache=True, nogil=True)
+def point_segment_distance_v(p: Vec, a: Vec, b: Vec) -> float:
+    """Distance from ``p`` to the segment ``a``-``b`` (which may be a point)."""
+    dx, dy, dz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    rx, ry, rz = p[0] - a[0], p[1] - a[1], p[2] - a[2]
+    length2 = dx * dx + dy * dy + dz * dz
+    u = 0.0 if length2 <= 0.0 else min(max((rx * dx + ry * dy + rz * dz) / length2, 0.0), 1.0)
+    x, y, z = rx - u * dx, ry - u * dy, rz - u * dz
+    return math.sqrt(x * x + y * y + z * z)
+
+
+@numba.njit(cache=True, nogil=True)
+def _along(kind: int, size: Vec, a: Vec, d: Vec, u: float) -> float:
+    return point_shape_distance_v(kind, size, (a[0] + u * d[0], a[1] + u * d[1], a[2] + u * d[2]))
 
 
 @numba.njit(cache=True, nogil=True)
@@ -116,9 +146,15 @@ def segment_shape_distance(kind: int, size: FloatArray, a: FloatArray, b: FloatA
         or a plateau) ``u`` is only one of many points that attain it.
     """
     _check_kind(kind)
-    # tuples, not arrays: the search evaluates ~50 points and allocates nothing
+    return segment_shape_distance_v(kind, vec(size), vec(a), vec(b))
+
+
+@numba.njit(cache=True, nogil=True)
+def segment_shape_distance_v(kind: int, size: Vec, a: Vec, b: Vec) -> tuple[float, float]:
+    """:func:`segment_shape_distance` on :data:`Vec` tuples, for a valid ``kind`` (not checked)."""
+    # the search evaluates ~50 points and allocates nothing
     d = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
-    p0 = (a[0], a[1], a[2])
+    p0 = a
     length2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
     if length2 <= _POINT:
         return _along(kind, size, p0, d, 0.0), 0.0
@@ -157,6 +193,13 @@ def segment_shape_distance(kind: int, size: FloatArray, a: FloatArray, b: FloatA
 def segment_segment_distance(
     a0: FloatArray, a1: FloatArray, b0: FloatArray, b1: FloatArray
 ) -> tuple[float, float, float]:
+    """Euclidean distance between segments ``a0``-``a1`` and ``b0``-``b1``, all (3,): see
+    :func:`segment_segment_distance_v`."""
+    return segment_segment_distance_v(vec(a0), vec(a1), vec(b0), vec(b1))
+
+
+@numba.njit(cache=True, nogil=True)
+def segment_segment_distance_v(a0: Vec, a1: Vec, b0: Vec, b1: Vec) -> tuple[float, float, float]:
     """Euclidean distance between segments ``a0``-``a1`` and ``b0``-``b1``.
 
     Ericson, *Real-Time Collision Detection* (2005), section 5.1.9: parallel and zero-length

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .chain import FloatArray
-from .distance import segment_segment_distance
+from .distance import Vec, point_segment_distance_v, segment_segment_distance_v, vec
 
 #: Triangles per leaf of the tree.
 LEAF_TRIANGLES = 4
@@ -64,14 +64,6 @@ def build_tree(vertices: FloatArray, triangles: NDArray[np.int64]) -> tuple[Tree
     return tree, np.ascontiguousarray(triangles[order], dtype=np.int64)
 
 
-Vec = tuple[float, float, float]
-
-
-@numba.njit(cache=True, nogil=True)
-def _v(p: FloatArray) -> Vec:
-    return (p[0], p[1], p[2])
-
-
 @numba.njit(cache=True, nogil=True)
 def _sub(a: Vec, b: Vec) -> Vec:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
@@ -95,15 +87,6 @@ def _gap(p: Vec, a: Vec, u: Vec, t: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
-def _segment_point(p: Vec, a: Vec, b: Vec) -> float:
-    """Distance from ``p`` to the segment ``a``-``b`` (which may be a point)."""
-    u = _sub(b, a)
-    length2 = _dot(u, u)
-    t = 0.0 if length2 <= 0.0 else min(max(_dot(_sub(p, a), u) / length2, 0.0), 1.0)
-    return _gap(p, a, u, t)
-
-
-@numba.njit(cache=True, nogil=True)
 def _point_triangle(p: Vec, a: Vec, b: Vec, c: Vec) -> float:
     """Distance from a point to a triangle (Ericson, *Real-Time Collision Detection*, 5.1.5:
     the Voronoi region of the nearest vertex, edge or face), on tuples: it runs per triangle. A
@@ -111,7 +94,11 @@ def _point_triangle(p: Vec, a: Vec, b: Vec, c: Vec) -> float:
     ab, ac, ap = _sub(b, a), _sub(c, a), _sub(p, a)
     n = _cross(ab, ac)
     if _dot(n, n) <= 1e-24 * _dot(ab, ab) * _dot(ac, ac) or _dot(n, n) == 0.0:
-        return min(_segment_point(p, a, b), _segment_point(p, b, c), _segment_point(p, c, a))
+        return min(
+            point_segment_distance_v(p, a, b),
+            point_segment_distance_v(p, b, c),
+            point_segment_distance_v(p, c, a),
+        )
     d1, d2 = _dot(ab, ap), _dot(ac, ap)
     if d1 <= 0.0 and d2 <= 0.0:
         return math.sqrt(_dot(ap, ap))
@@ -142,7 +129,7 @@ def _point_triangle(p: Vec, a: Vec, b: Vec, c: Vec) -> float:
 @numba.njit(cache=True, nogil=True)
 def point_triangle_distance(p: FloatArray, a: FloatArray, b: FloatArray, c: FloatArray) -> float:
     """Distance from a point to a triangle, all (3,)."""
-    return _point_triangle(_v(p), _v(a), _v(b), _v(c))
+    return _point_triangle(vec(p), vec(a), vec(b), vec(c))
 
 
 @numba.njit(cache=True, nogil=True)
@@ -169,35 +156,55 @@ def _meets(origin: Vec, direction: Vec, a: Vec, b: Vec, c: Vec) -> float:
 def segment_triangle_distance(
     p0: FloatArray, p1: FloatArray, a: FloatArray, b: FloatArray, c: FloatArray
 ) -> float:
-    """Exact distance between a segment and a triangle: 0 where it pierces the triangle, else the
-    least of its ends' distances to the triangle and its distances to the three edges."""
-    s0, s1, ta, tb, tc = _v(p0), _v(p1), _v(a), _v(b), _v(c)
-    t = _meets(s0, _sub(s1, s0), ta, tb, tc)
-    if t >= 0.0 and t <= 1.0:
-        return 0.0
-    best = min(_point_triangle(s0, ta, tb, tc), _point_triangle(s1, ta, tb, tc))
-    best = min(best, segment_segment_distance(p0, p1, a, b)[0])
-    best = min(best, segment_segment_distance(p0, p1, b, c)[0])
-    return min(best, segment_segment_distance(p0, p1, c, a)[0])
+    """Exact distance between a segment and a triangle, all (3,): see
+    :func:`segment_triangle_distance_v`."""
+    return segment_triangle_distance_v(vec(p0), vec(p1), vec(a), vec(b), vec(c))
 
 
 @numba.njit(cache=True, nogil=True)
-def _box_bound(p0: FloatArray, p1: FloatArray, low: FloatArray, high: FloatArray) -> float:
-    """A lower bound on the distance from a segment to a box: the larger of the gap between the
-    box and the segment's own bounding box, and the distance from the box's centre to the
-    segment less the box's half diagonal (the tighter one for a long slanted segment)."""
+def segment_triangle_distance_v(s0: Vec, s1: Vec, a: Vec, b: Vec, c: Vec) -> float:
+    """Exact distance between a segment and a triangle: 0 where it pierces the triangle, else the
+    least of its ends' distances to the triangle and its distances to the three edges."""
+    t = _meets(s0, _sub(s1, s0), a, b, c)
+    if t >= 0.0 and t <= 1.0:
+        return 0.0
+    best = min(_point_triangle(s0, a, b, c), _point_triangle(s1, a, b, c))
+    best = min(best, segment_segment_distance_v(s0, s1, a, b)[0])
+    best = min(best, segment_segment_distance_v(s0, s1, b, c)[0])
+    return min(best, segment_segment_distance_v(s0, s1, c, a)[0])
+
+
+@numba.njit(cache=True, nogil=True)
+def _corners(vertices: FloatArray, triangles: np.ndarray, t: int) -> tuple[Vec, Vec, Vec]:
+    """Triangle ``t``'s corners."""
+    i, j, k = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+    return (
+        (vertices[i, 0], vertices[i, 1], vertices[i, 2]),
+        (vertices[j, 0], vertices[j, 1], vertices[j, 2]),
+        (vertices[k, 0], vertices[k, 1], vertices[k, 2]),
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def _box_bound(p0: Vec, p1: Vec, low: FloatArray, high: FloatArray, node: int) -> float:
+    """A lower bound on the distance from a segment to a node's box: the larger of the gap
+    between the box and the segment's own bounding box, and the distance from the box's centre
+    to the segment less the box's half diagonal (the tighter one for a long slanted segment)."""
     gap = 0.0
     for k in range(3):
         s_low, s_high = min(p0[k], p1[k]), max(p0[k], p1[k])
-        gap = max(gap, low[k] - s_high, s_low - high[k])
-    cx, cy, cz = 0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1]), 0.5 * (low[2] + high[2])
-    hx, hy, hz = 0.5 * (high[0] - low[0]), 0.5 * (high[1] - low[1]), 0.5 * (high[2] - low[2])
-    dx, dy, dz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
-    rx, ry, rz = cx - p0[0], cy - p0[1], cz - p0[2]
-    length2 = dx * dx + dy * dy + dz * dz
-    u = 0.0 if length2 <= 0.0 else min(max((rx * dx + ry * dy + rz * dz) / length2, 0.0), 1.0)
-    ex, ey, ez = rx - u * dx, ry - u * dy, rz - u * dz
-    return max(gap, math.sqrt(ex * ex + ey * ey + ez * ez) - math.sqrt(hx * hx + hy * hy + hz * hz))
+        gap = max(gap, low[node, k] - s_high, s_low - high[node, k])
+    centre = (
+        0.5 * (low[node, 0] + high[node, 0]),
+        0.5 * (low[node, 1] + high[node, 1]),
+        0.5 * (low[node, 2] + high[node, 2]),
+    )
+    hx, hy, hz = (
+        0.5 * (high[node, 0] - low[node, 0]),
+        0.5 * (high[node, 1] - low[node, 1]),
+        0.5 * (high[node, 2] - low[node, 2]),
+    )
+    return max(gap, point_segment_distance_v(centre, p0, p1) - math.sqrt(hx * hx + hy * hy + hz * hz))
 
 
 @numba.njit(cache=True, nogil=True)
@@ -237,12 +244,13 @@ def nearest_triangle(
 ) -> tuple[float, int]:
     """:func:`segment_mesh_distance` and the triangle attaining it (-1 if none is nearer than
     ``best``), starting from the triangle ``hint`` (-1: none): the nearest one at the previous
-    sample of a path usually still is, and a good first distance prunes most of the tree."""
+    sample of a path usually still is, and a good first distance prunes most of the tree.
+    ``p0`` and ``p1`` are arrays (3,) or :data:`~.distance.Vec` tuples."""
     low, high, child, start, count = tree
+    s0, s1 = vec(p0), vec(p1)
     found = -1
     if hint >= 0:
-        tri = triangles[hint]
-        d = segment_triangle_distance(p0, p1, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]])
+        d = segment_triangle_distance_v(s0, s1, *_corners(vertices, triangles, hint))
         if d < best:
             best, found = d, hint
     stack = np.empty(64, dtype=np.int64)
@@ -250,18 +258,17 @@ def nearest_triangle(
     while top >= 0:
         node = stack[top]
         top -= 1
-        if _box_bound(p0, p1, low[node], high[node]) >= best - LOOSENESS * max(best - exact_below, 0.0):
+        if _box_bound(s0, s1, low, high, node) >= best - LOOSENESS * max(best - exact_below, 0.0):
             continue
         if count[node] > 0:
             for t in range(start[node], start[node] + count[node]):
-                tri = triangles[t]
-                d = segment_triangle_distance(p0, p1, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]])
+                d = segment_triangle_distance_v(s0, s1, *_corners(vertices, triangles, t))
                 if d < best:
                     best, found = d, t
             continue
         # the nearer child on top, so that it is searched first and prunes the other
         first, second = child[node], child[node] + 1
-        if _box_bound(p0, p1, low[first], high[first]) > _box_bound(p0, p1, low[second], high[second]):
+        if _box_bound(s0, s1, low, high, first) > _box_bound(s0, s1, low, high, second):
             first, second = second, first
         stack[top + 1], stack[top + 2] = second, first
         top += 2
@@ -299,9 +306,7 @@ def _crossings(
             continue
         if count[node] > 0:
             for t in range(start[node], start[node] + count[node]):
-                tri = triangles[t]
-                a, b, c = _v(vertices[tri[0]]), _v(vertices[tri[1]]), _v(vertices[tri[2]])
-                if _meets(origin, direction, a, b, c) > 0.0:
+                if _meets(origin, direction, *_corners(vertices, triangles, t)) > 0.0:
                     crossings += 1
             continue
         stack[top + 1], stack[top + 2] = child[node], child[node] + 1
@@ -311,9 +316,10 @@ def _crossings(
 
 @numba.njit(cache=True, nogil=True)
 def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int) -> bool:
-    """Whether a point lies inside a closed mesh: an odd number of crossings of a ray from it, by
-    the vote of three rays in generic directions (:data:`_RAYS`)."""
-    origin = _v(p)
+    """Whether a point (an array (3,) or a :data:`~.distance.Vec`) lies inside a closed mesh: an
+    odd number of crossings of a ray from it, by the vote of three rays in generic directions
+    (:data:`_RAYS`)."""
+    origin = vec(p)
     votes = 0
     for direction in _RAYS:
         votes += _crossings(origin, direction, vertices, triangles, tree, root) % 2
@@ -337,7 +343,8 @@ def segment_solid_distance(
     """:func:`segment_mesh_distance` (``best`` if nothing is nearer), negative (minus that
     distance) when ``inside_too`` and the segment lies inside the solid: a segment that crosses no
     surface is all inside or all out. ``hints[at]`` is the nearest triangle of the last call for
-    this capsule and mesh (-1: none), and is kept up to date (:func:`nearest_triangle`)."""
+    this capsule and mesh (-1: none), and is kept up to date (:func:`nearest_triangle`). The
+    segment's ends are arrays (3,) or :data:`~.distance.Vec` tuples."""
     d, found = nearest_triangle(p0, p1, vertices, triangles, tree, root, best, exact_below, hints[at])
     if found >= 0:
         hints[at] = found
