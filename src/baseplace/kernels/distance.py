@@ -59,7 +59,7 @@ def _check_kind(kind: int) -> None:
 
 
 @numba.njit(cache=True, nogil=True)
-def vec(p: FloatArray) -> Vec:
+def vec(p: FloatArray | Vec) -> Vec:
     """An array's first three entries as a :data:`Vec`."""
     return (p[0], p[1], p[2])
 

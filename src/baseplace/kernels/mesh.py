@@ -232,8 +232,8 @@ def segment_mesh_distance(
 
 @numba.njit(cache=True, nogil=True)
 def nearest_triangle(
-    p0: FloatArray,
-    p1: FloatArray,
+    p0: FloatArray | Vec,
+    p1: FloatArray | Vec,
     vertices: FloatArray,
     triangles: np.ndarray,
     tree: Tree,
@@ -315,7 +315,9 @@ def _crossings(
 
 
 @numba.njit(cache=True, nogil=True)
-def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int) -> bool:
+def point_in_mesh(
+    p: FloatArray | Vec, vertices: FloatArray, triangles: np.ndarray, tree: Tree, root: int
+) -> bool:
     """Whether a point (an array (3,) or a :data:`~.distance.Vec`) lies inside a closed mesh: an
     odd number of crossings of a ray from it, by the vote of three rays in generic directions
     (:data:`_RAYS`)."""
@@ -328,8 +330,8 @@ def point_in_mesh(p: FloatArray, vertices: FloatArray, triangles: np.ndarray, tr
 
 @numba.njit(cache=True, nogil=True)
 def segment_solid_distance(
-    p0: FloatArray,
-    p1: FloatArray,
+    p0: FloatArray | Vec,
+    p1: FloatArray | Vec,
     vertices: FloatArray,
     triangles: np.ndarray,
     tree: Tree,
