@@ -62,6 +62,63 @@ def test_a_move_through_a_small_box_is_caught_whatever_the_sampling(q0, dq, u):
     assert found.distance_m[0] < 0
 
 
+@settings(max_examples=20, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    q0=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    dq=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    n_moves=st.integers(1, 20),
+    data=st.data(),
+)
+def test_the_move_through_the_box_is_the_one_named_in_a_long_cycle(q0, dq, n_moves, data):
+    """Moves are screened in blocks (their ends and middles first): in a cycle of up to 20 moves
+    that hold the arm still, but for one through a 1 cm box, that one is named."""
+    q0, dq = np.array(q0), np.array(dq)
+    through = data.draw(st.integers(0, n_moves - 1))
+    s = normalised_path("cubic", np.array([0.0, 0.37, 1.0]))[0]
+    ends = [_wrist(PAPER, q0 + dq * si) for si in s]
+    assume(min(np.linalg.norm(ends[0] - ends[1]), np.linalg.norm(ends[2] - ends[1])) > 0.2)
+    box = Solid.box("fixture", [0.01, 0.01, 0.01], ends[1])
+    check = CellCheck(PAPER, Cell(obstacles=(box,), self_collision=False), "cubic", np.ones(n_moves))
+    still = np.zeros((1, 1, 6))
+    assume(not check.cycles(np.zeros((1, 3)), q0[None, None], still).hit[0])  # the arm at rest is clear
+    travel = np.zeros((1, n_moves, 6))
+    travel[0, through] = dq
+    found = check.cycles(np.zeros((1, 3)), np.tile(q0, (1, n_moves, 1)), travel)
+    assert found.hit[0] and found.move[0] == through
+    assert check.names[found.other[0]] == "fixture"
+
+
+def test_a_long_cycle_collides_exactly_when_one_of_its_moves_does():
+    """The moves of a cycle share the kernel's samples in blocks (every move's ends and middle
+    first, then each move refined): checked together, 1,000 random cycles of 2-19 moves among
+    three small boxes collide exactly when some move checked alone does, and the move named is
+    one of those. (Were a refinement to overwrite a later move's first samples, one of these
+    cycles would miss its contact.)"""
+    verdicts = []
+    for seed in range(1000):
+        rng = np.random.default_rng(seed)
+        n_moves = int(rng.integers(2, 20))
+        knots = rng.uniform(-2.5, 2.5, (n_moves + 1, 6))  # a continuous cycle through random poses
+        q_start, travel = knots[:-1], np.diff(knots, axis=0)
+        boxes = []
+        for i in range(3):  # 4 cm boxes near where the wrist passes somewhere
+            m, s = rng.integers(n_moves), rng.uniform(0.1, 0.9)
+            near = _wrist(PAPER, q_start[m] + s * travel[m]) + rng.normal(size=3) * 0.08
+            boxes.append(Solid.box(f"box{i}", [0.02, 0.02, 0.02], near))
+        cell = Cell(obstacles=tuple(boxes), self_collision=False)
+        alone = CellCheck(PAPER, cell, "cubic", np.ones(1)).cycles(
+            np.zeros((n_moves, 3)), q_start[:, None], travel[:, None]
+        )
+        together = CellCheck(PAPER, cell, "cubic", np.ones(n_moves)).cycles(
+            np.zeros((1, 3)), q_start[None], travel[None]
+        )
+        verdicts.append(together.hit[0])
+        assert together.hit[0] == alone.hit.any(), seed
+        if together.hit[0]:
+            assert alone.hit[together.move[0]], seed
+    assert 0.5 < np.mean(verdicts) < 0.98  # both kinds of cycle are there
+
+
 def test_obstacles_out_of_reach_change_no_result_bit_for_bit():
     far = Cell(
         obstacles=(Solid.box("far", [1, 1, 1], [40, 0, 0]), Solid.sphere("above", 0.5, [0, 0, 30])),

@@ -46,8 +46,13 @@ RESOLUTION_M = 1e-3
 DEPTH = 14
 #: Pieces a move is cut into before any interval is checked.
 _FIRST_PIECES = 2
-#: Samples a depth-first split keeps alive at once: its first pieces' ends, and two per level.
-_SLOTS = 2 * DEPTH + _FIRST_PIECES + 8
+#: Moves whose first samples are all looked at before any of them is refined, so that a contact
+#: in a later move shows before the earlier moves are checked finely. On the UR5e palletizing
+#: cycle beside two meshes, 93% of the contacts were in the second move, near its middle.
+_SCREENED_MOVES = 8
+#: Samples kept alive at once: the first samples of the screened moves, and a depth-first split's
+#: (two per level).
+_SLOTS = _SCREENED_MOVES * (_FIRST_PIECES + 1) + 2 * DEPTH + 8
 
 Chain4 = tuple[FloatArray, FloatArray, np.ndarray, FloatArray]
 #: Per slot of samples: feature distances (F,), what each capsule nears (C,), which capsules hold a
@@ -164,6 +169,36 @@ def _tightest(
 
 
 @numba.njit(cache=True, nogil=True)
+def _sample(
+    slot: int,
+    q: FloatArray,
+    start: bool,
+    best_slack: float,
+    store: Store,
+    arm: tuple[Chain4, Capsules5, FloatArray, FloatArray, FloatArray, FloatArray],
+    margin: FloatArray,
+    cell: CellArrays,
+    hints: np.ndarray,
+) -> tuple[float, float, int, int, bool]:
+    """Place the arm at joint positions ``q`` (n,), fill ``slot`` with its features' distances,
+    and return :func:`_tightest` of it (``start``: the move's first pose)."""
+    chain, capsules, rotation, origin, poses_r, poses_t = arm
+    body, a, b, radius, on_floor = capsules
+    body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
+    capsule_ends(poses_r, poses_t, body, a, b, store[4][slot])
+    _measure(slot, -1, store, radius, on_floor, cell, margin, start, hints)
+    return _tightest(slot, store, margin, best_slack, radius, on_floor, cell, start, hints)
+
+
+@numba.njit(cache=True, nogil=True)
+def _pose(q_start: FloatArray, delta: FloatArray, m: int, s: float, q: FloatArray) -> FloatArray:
+    """Move ``m``'s joint positions at progress ``s``, into ``q``."""
+    for j in range(q.shape[0]):
+        q[j] = q_start[m, j] + delta[m, j] * s
+    return q
+
+
+@numba.njit(cache=True, nogil=True)
 def cycle_clearance(
     base: FloatArray,
     q_start: FloatArray,
@@ -208,8 +243,7 @@ def cycle_clearance(
     for o in range(kind.shape[0]):
         active[o] = point_shape_distance(kind[o], size[o], to_frame(rot[o], pos[o], origin)) < reach_m
     local_cell = (kind, size, rot, pos, active, floor_z, pairs, root, vertices, triangles, tree)
-    body, a, b, radius, on_floor = capsules
-    n_capsules, n_features = body.shape[0], weights.shape[0]
+    n_capsules, n_features = capsules[0].shape[0], weights.shape[0]
     # per slot: feature distances, what each capsule nears, which are lazy bounds (to be made
     # exact if an interval needs it), which are bounds at all, and the capsules' world ends
     store = (
@@ -220,95 +254,98 @@ def cycle_clearance(
         np.empty((_SLOTS, n_capsules, 2, 3)),
     )
     slot_u = np.zeros(_SLOTS)
-    first_k = np.zeros(_FIRST_PIECES + 1, dtype=np.int64)
     hints = np.full((n_capsules, kind.shape[0]), -1, dtype=np.int64)  # nearest mesh triangles
-    users = np.zeros(_SLOTS, dtype=np.int64)
+    users = np.zeros(_SLOTS, dtype=np.int64)  # intervals on the stack (or a screened move) using a slot
     stack = np.empty((_SLOTS, 4), dtype=np.int64)  # k0, k1, slot of k0, slot of k1
-    q, poses_r, poses_t = np.empty(n), np.empty((n + 1, 3, 3)), np.empty((n + 1, 3))
+    q = np.empty(n)
+    arm = (chain, capsules, rotation, origin, np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)))
     sweep, travel = np.empty(n_features), np.empty(n_features)
     best = (np.inf, np.inf, -1, NOTHING, -1, 0.0, False)
     steps = progress.shape[0] - 1
+    # each move's first samples: its ends and where it is halfway (more pieces cost a short cycle
+    # more than they save a long one: measured with benchmarks/bench_cell.py)
+    first_k = np.zeros(_FIRST_PIECES + 1, dtype=np.int64)
+    for piece in range(1, _FIRST_PIECES):
+        k = int(np.searchsorted(progress, piece / _FIRST_PIECES))
+        first_k[piece] = min(max(k, 1), steps - 1)
+    first_k[_FIRST_PIECES] = steps
+    per_move = _FIRST_PIECES + 1
 
-    for m in range(n_moves):
-        for f in range(n_features):  # how far each feature's sides can approach over the move
-            sweep[f] = 0.0
-            for j in range(n):
-                sweep[f] += abs(delta[m, j]) * weights[f, j]
-        users[:] = 0
-        # the move's first samples: its ends and where it is halfway, all looked at before any is
-        # refined, so that a contact in the middle shows early (more pieces cost a short cycle more
-        # than they save a long one: measured with benchmarks/bench_cell.py)
-        for piece in range(_FIRST_PIECES + 1):
-            slot = piece
-            k = int(np.searchsorted(progress, piece / _FIRST_PIECES))
-            k = steps if piece == _FIRST_PIECES else (0 if piece == 0 else min(max(k, 1), steps - 1))
-            first_k[piece] = k
-            for j in range(n):
-                q[j] = q_start[m, j] + delta[m, j] * progress[k]
-            body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
-            capsule_ends(poses_r, poses_t, body, a, b, store[4][slot])
-            _measure(slot, -1, store, radius, on_floor, local_cell, margin, k == 0, hints)
-            slot_u[slot] = k / steps
-            look = (radius, on_floor, local_cell, k == 0, hints)
-            slack, d, c, o, bound = _tightest(slot, store, margin, best[0], *look)
-            if slack < best[0]:
-                best = (slack, d, c, o, m, slot_u[slot], bound)
-            if slack < 0:
-                return True, d, c, o, m, slot_u[slot], False
-        top = -1
-        for piece in range(_FIRST_PIECES - 1, -1, -1):  # the first piece on top
-            top += 1
-            stack[top, 0], stack[top, 1] = first_k[piece], first_k[piece + 1]
-            stack[top, 2], stack[top, 3] = piece, piece + 1
-            users[piece] += 1
-            users[piece + 1] += 1
-        while top >= 0:
-            k0, k1, s0, s1 = stack[top]
-            top -= 1
-            share = progress[k1] - progress[k0]
-            for f in range(n_features):
-                travel[f] = share * sweep[f]
-            split = False
-            while k1 - k0 >= 2:
-                f = _failing(store[0], s0, s1, travel, margin)
-                if f < 0:
-                    break
-                if f < n_capsules and (store[2][s0, f] or store[2][s1, f]):
-                    for end in (s0, s1):  # a lazy bound failed: make it exact and look again
-                        if store[2][end, f]:
-                            start = slot_u[end] == 0.0
-                            _measure(end, f, store, radius, on_floor, local_cell, margin, start, hints)
-                            look = (radius, on_floor, local_cell, start, hints)
-                            slack, d, c, o, bound = _tightest(end, store, margin, best[0], *look)
-                            if slack < best[0]:
-                                best = (slack, d, c, o, m, slot_u[end], bound)
-                            if slack < 0:
-                                return True, d, c, o, m, slot_u[end], False
-                    continue
-                split = True
-                break
-            if split:
-                km = _halfway(progress, k0, k1)
-                sm = int(np.argmin(users))  # a free slot: no interval on the stack uses it
-                for j in range(n):
-                    q[j] = q_start[m, j] + delta[m, j] * progress[km]
-                body_poses(chain[0], chain[1], chain[2], chain[3], rotation, origin, q, poses_r, poses_t)
-                capsule_ends(poses_r, poses_t, body, a, b, store[4][sm])
-                _measure(sm, -1, store, radius, on_floor, local_cell, margin, False, hints)
-                slot_u[sm] = km / steps
-                look = (radius, on_floor, local_cell, False, hints)
-                slack, d, c, o, bound = _tightest(sm, store, margin, best[0], *look)
+    for block in range(0, n_moves, _SCREENED_MOVES):
+        moves = range(block, min(block + _SCREENED_MOVES, n_moves))
+        for m in moves:  # the block's first samples, all looked at before any move is refined
+            for piece in range(per_move):
+                slot, k = (m - block) * per_move + piece, first_k[piece]
+                slot_u[slot] = k / steps
+                users[slot] = 1  # kept for the move's refinement
+                _pose(q_start, delta, m, progress[k], q)
+                slack, d, c, o, bound = _sample(
+                    slot, q, k == 0, best[0], store, arm, margin, local_cell, hints
+                )
                 if slack < best[0]:
-                    best = (slack, d, c, o, m, slot_u[sm], bound)
+                    best = (slack, d, c, o, m, slot_u[slot], bound)
                 if slack < 0:
-                    return True, d, c, o, m, slot_u[sm], False
-                for lo, hi, e0, e1 in ((km, k1, sm, s1), (k0, km, s0, sm)):
-                    top += 1
-                    stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = lo, hi, e0, e1
-                    users[e0] += 1
-                    users[e1] += 1
-            users[s0] -= 1  # the interval just handled no longer needs its ends
-            users[s1] -= 1
+                    return True, d, c, o, m, slot_u[slot], False
+        for m in moves:
+            for f in range(n_features):  # how far each feature's sides can approach over the move
+                sweep[f] = 0.0
+                for j in range(n):
+                    sweep[f] += abs(delta[m, j]) * weights[f, j]
+            first = (m - block) * per_move
+            top = -1
+            for piece in range(_FIRST_PIECES - 1, -1, -1):  # the first piece on top
+                top += 1
+                stack[top, 0], stack[top, 1] = first_k[piece], first_k[piece + 1]
+                stack[top, 2], stack[top, 3] = first + piece, first + piece + 1
+                users[first + piece] += 1
+                users[first + piece + 1] += 1
+            for piece in range(per_move):
+                users[first + piece] -= 1  # now held by the intervals alone
+            while top >= 0:
+                k0, k1, s0, s1 = stack[top]
+                top -= 1
+                share = progress[k1] - progress[k0]
+                for f in range(n_features):
+                    travel[f] = share * sweep[f]
+                split = False
+                while k1 - k0 >= 2:
+                    f = _failing(store[0], s0, s1, travel, margin)
+                    if f < 0:
+                        break
+                    if f < n_capsules and (store[2][s0, f] or store[2][s1, f]):
+                        for end in (s0, s1):  # a lazy bound failed: make it exact and look again
+                            if store[2][end, f]:
+                                start = slot_u[end] == 0.0
+                                radius, on_floor = capsules[3], capsules[4]
+                                _measure(end, f, store, radius, on_floor, local_cell, margin, start, hints)
+                                look = (radius, on_floor, local_cell, start, hints)
+                                slack, d, c, o, bound = _tightest(end, store, margin, best[0], *look)
+                                if slack < best[0]:
+                                    best = (slack, d, c, o, m, slot_u[end], bound)
+                                if slack < 0:
+                                    return True, d, c, o, m, slot_u[end], False
+                        continue
+                    split = True
+                    break
+                if split:
+                    km = _halfway(progress, k0, k1)
+                    sm = int(np.argmin(users))  # a free slot: no interval on the stack uses it
+                    slot_u[sm] = km / steps
+                    _pose(q_start, delta, m, progress[km], q)
+                    slack, d, c, o, bound = _sample(
+                        sm, q, False, best[0], store, arm, margin, local_cell, hints
+                    )
+                    if slack < best[0]:
+                        best = (slack, d, c, o, m, slot_u[sm], bound)
+                    if slack < 0:
+                        return True, d, c, o, m, slot_u[sm], False
+                    for lo, hi, e0, e1 in ((km, k1, sm, s1), (k0, km, s0, sm)):
+                        top += 1
+                        stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = lo, hi, e0, e1
+                        users[e0] += 1
+                        users[e1] += 1
+                users[s0] -= 1  # the interval just handled no longer needs its ends
+                users[s1] -= 1
     return False, best[1], best[2], best[3], best[4], best[5], best[6]
 
 
