@@ -89,11 +89,11 @@ def test_the_move_through_the_box_is_the_one_named_in_a_long_cycle(q0, dq, n_mov
 
 
 def test_a_long_cycle_collides_exactly_when_one_of_its_moves_does():
-    """The moves of a cycle share the kernel's samples in blocks (every move's ends and middle
-    first, then each move refined): checked together, 1,000 random cycles of 2-19 moves among
-    three small boxes collide exactly when some move checked alone does, and the move named is
-    one of those. (Were a refinement to overwrite a later move's first samples, one of these
-    cycles would miss its contact.)"""
+    """The moves of a cycle share the kernel's samples in blocks (every move's ends and quarter
+    points first, then each move refined): checked together, 1,000 random cycles of 2-19 moves
+    among three small boxes collide exactly when some move checked alone does, and the move
+    named is one of those. (Were a refinement to overwrite a later move's first samples, one of
+    these cycles would miss its contact.)"""
     verdicts = []
     for seed in range(1000):
         rng = np.random.default_rng(seed)
