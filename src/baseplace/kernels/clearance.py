@@ -35,9 +35,10 @@ from .contact import (
     body_poses,
     capsule_distance,
     capsule_ends,
+    in_frame,
     pair_distance,
 )
-from .distance import point_shape_distance, to_frame
+from .distance import point_shape_distance_v
 
 #: The least travel below which an interval of a path is not split further [m] (with a
 #: clearance, twice the clearance: :func:`resolution`).
@@ -63,6 +64,11 @@ Chain4 = tuple[FloatArray, FloatArray, np.ndarray, FloatArray]
 #: lazy bound (C,), which hold any bound (C,), and the capsules' world ends (C, 2, 3).
 Store = tuple[FloatArray, np.ndarray, np.ndarray, np.ndarray, FloatArray]
 Capsules5 = tuple[np.ndarray, FloatArray, FloatArray, FloatArray, np.ndarray]
+#: :func:`workspace`'s arrays.
+Workspace = tuple[
+    Store, FloatArray, np.ndarray, np.ndarray, np.ndarray, FloatArray, FloatArray, FloatArray,
+    FloatArray, FloatArray, FloatArray, FloatArray, np.ndarray,
+]  # fmt: skip
 
 
 @numba.njit(cache=True, nogil=True)
@@ -82,13 +88,13 @@ def _halfway(progress: FloatArray, k0: int, k1: int) -> int:
 
 
 @numba.njit(cache=True, nogil=True)
-def _yaw_frame(base: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """World rotation and origin of a base ``x, y, z[, yaw]``."""
-    rotation = np.eye(3)
-    if base.shape[0] == 4:
-        c, s = np.cos(base[3]), np.sin(base[3])
-        rotation[0, 0], rotation[0, 1], rotation[1, 0], rotation[1, 1] = c, -s, s, c
-    return rotation, base[:3].copy()
+def _yaw_frame(base: FloatArray, rotation: FloatArray, origin: FloatArray) -> None:
+    """World rotation and origin of a base ``x, y, z[, yaw]``, into ``rotation`` (3, 3) and
+    ``origin`` (3,)."""
+    c, s = (np.cos(base[3]), np.sin(base[3])) if base.shape[0] == 4 else (1.0, 0.0)
+    rotation[:] = 0.0
+    rotation[0, 0], rotation[0, 1], rotation[1, 0], rotation[1, 1], rotation[2, 2] = c, -s, s, c, 1.0
+    origin[0], origin[1], origin[2] = base[0], base[1], base[2]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -203,6 +209,36 @@ def _pose(q_start: FloatArray, delta: FloatArray, m: int, s: float, q: FloatArra
 
 
 @numba.njit(cache=True, nogil=True)
+def workspace(n: int, n_capsules: int, n_features: int, n_obstacles: int) -> Workspace:
+    """The scratch arrays of :func:`cycle_clearance`, made once per batch of cycles: per slot of
+    samples the :data:`Store` and its path parameter; the mesh hints (C, O); each slot's users;
+    the stack of intervals; joint positions, body poses, the base's frame, each feature's sweep
+    and travel, and which obstacles are within reach."""
+    store = (
+        np.empty((_SLOTS, n_features)),
+        np.empty((_SLOTS, n_capsules), dtype=np.int64),
+        np.zeros((_SLOTS, n_capsules), dtype=np.bool_),
+        np.zeros((_SLOTS, n_capsules), dtype=np.bool_),
+        np.empty((_SLOTS, n_capsules, 2, 3)),
+    )
+    return (
+        store,
+        np.zeros(_SLOTS),
+        np.full((n_capsules, n_obstacles), -1, dtype=np.int64),
+        np.zeros(_SLOTS, dtype=np.int64),
+        np.empty((_SLOTS, 4), dtype=np.int64),
+        np.empty(n),
+        np.empty((n + 1, 3, 3)),
+        np.empty((n + 1, 3)),
+        np.empty((3, 3)),
+        np.empty(3),
+        np.empty(n_features),
+        np.empty(n_features),
+        np.zeros(n_obstacles, dtype=np.bool_),
+    )
+
+
+@numba.njit(cache=True, nogil=True)
 def cycle_clearance(
     base: FloatArray,
     q_start: FloatArray,
@@ -214,8 +250,10 @@ def cycle_clearance(
     capsules: Capsules5,
     cell: CellArrays,
     reach_m: float,
+    work: Workspace,
 ) -> tuple[bool, float, int, int, int, float, bool]:
-    """Check every move of a cycle at one base (see the module's notes).
+    """Check every move of a cycle at one base (see the module's notes), in ``work``
+    (:func:`workspace`).
 
     Parameters
     ----------
@@ -241,29 +279,18 @@ def cycle_clearance(
         path parameter, and whether that distance is only a lower bound.
     """
     n_moves, n = q_start.shape
-    rotation, origin = _yaw_frame(base)
+    store, slot_u, hints, users, stack, q, poses_r, poses_t, rotation, origin, sweep, travel, active = work
+    _yaw_frame(base, rotation, origin)
     kind, size, rot, pos, _, floor_z, pairs, root, vertices, triangles, tree = cell
-    active = np.zeros(kind.shape[0], dtype=np.bool_)
+    here = (origin[0], origin[1], origin[2])
     for o in range(kind.shape[0]):
-        active[o] = point_shape_distance(kind[o], size[o], to_frame(rot[o], pos[o], origin)) < reach_m
+        shape = (size[o, 0], size[o, 1], size[o, 2])
+        active[o] = point_shape_distance_v(kind[o], shape, in_frame(rot, pos, o, here)) < reach_m
     local_cell = (kind, size, rot, pos, active, floor_z, pairs, root, vertices, triangles, tree)
     n_capsules, n_features = capsules[0].shape[0], weights.shape[0]
-    # per slot: feature distances, what each capsule nears, which are lazy bounds (to be made
-    # exact if an interval needs it), which are bounds at all, and the capsules' world ends
-    store = (
-        np.empty((_SLOTS, n_features)),
-        np.empty((_SLOTS, n_capsules), dtype=np.int64),
-        np.zeros((_SLOTS, n_capsules), dtype=np.bool_),
-        np.zeros((_SLOTS, n_capsules), dtype=np.bool_),
-        np.empty((_SLOTS, n_capsules, 2, 3)),
-    )
-    slot_u = np.zeros(_SLOTS)
-    hints = np.full((n_capsules, kind.shape[0]), -1, dtype=np.int64)  # nearest mesh triangles
-    users = np.zeros(_SLOTS, dtype=np.int64)  # intervals on the stack (or a screened move) using a slot
-    stack = np.empty((_SLOTS, 4), dtype=np.int64)  # k0, k1, slot of k0, slot of k1
-    q = np.empty(n)
-    arm = (chain, capsules, rotation, origin, np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)))
-    sweep, travel = np.empty(n_features), np.empty(n_features)
+    hints[:] = -1  # nearest mesh triangles: none yet at this base
+    users[:] = 0  # intervals on the stack (or a screened move) using a slot
+    arm = (chain, capsules, rotation, origin, poses_r, poses_t)
     best = (np.inf, np.inf, -1, NOTHING, -1, 0.0, False)
     steps = progress.shape[0] - 1
     # each move's first samples: its ends and the points that cut its progress into equal shares
@@ -411,8 +438,9 @@ def cycles_clearance(
         np.empty(p, dtype=np.int64),
         np.empty(p, dtype=np.int64),
     )
+    work = workspace(q_start.shape[2], capsules[0].shape[0], weights.shape[0], cell[0].shape[0])
     for i in range(p):
         hit[i], distance[i], capsule[i], other[i], move[i], u[i], bound[i] = cycle_clearance(
-            bases[i], q_start[i], delta[i], progress, weights, margin, chain, capsules, cell, reach_m
+            bases[i], q_start[i], delta[i], progress, weights, margin, chain, capsules, cell, reach_m, work
         )
     return hit, distance, capsule, other, move, u, bound

@@ -109,7 +109,7 @@ def capsule_ends(
 
 
 @numba.njit(cache=True, nogil=True)
-def _in_frame(rotation: FloatArray, translation: FloatArray, o: int, p: Vec) -> Vec:
+def in_frame(rotation: FloatArray, translation: FloatArray, o: int, p: Vec) -> Vec:
     """The world point ``p`` in obstacle ``o``'s frame (:func:`~.distance.to_frame`, on tuples)."""
     x, y, z = p[0] - translation[o, 0], p[1] - translation[o, 1], p[2] - translation[o, 2]
     return (
@@ -166,14 +166,14 @@ def capsule_distance(
         bound = point_segment_distance_v(middle, e0, e1) - circumradius(kind[o], shape) - r
         if bound >= best:
             continue
-        local_centre = _in_frame(rotation, translation, o, centre)
+        local_centre = in_frame(rotation, translation, o, centre)
         bound = max(bound, point_shape_distance_v(kind[o], shape, local_centre) - reach)
         if bound >= best:
             continue
         if bound >= sure:
             best, code, bounded = bound, o, True
             continue
-        a, b = _in_frame(rotation, translation, o, e0), _in_frame(rotation, translation, o, e1)
+        a, b = in_frame(rotation, translation, o, e0), in_frame(rotation, translation, o, e1)
         if root[o] >= 0:  # nothing nearer than the best so far, or than sure, is worth finding
             far, below = min(best, sure) + r, exact_below + r
             d = _mesh_distance(a, b, cell, o, inside_too, far, below, hints[c])
