@@ -53,7 +53,7 @@ DEPTH = 14
 _FIRST_PIECES = 4
 #: Moves whose first samples are all looked at before any of them is refined, so that a contact
 #: in a later move shows before the earlier moves are checked finely. On the UR5e palletizing
-#: cycle beside two meshes, 93% of the contacts were in the second move, near its middle.
+#: cycle beside two meshes, 92% of the contacts were in the second move, near its middle.
 _SCREENED_MOVES = 8
 #: Samples kept alive at once: the first samples of the screened moves, and a depth-first split's
 #: (two per level).
