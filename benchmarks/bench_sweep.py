@@ -13,6 +13,7 @@ spend on the dynamics alone, without IK, quadrature or configuration choice.
 from __future__ import annotations
 
 import argparse
+import math
 import resource
 import statistics
 import subprocess
@@ -95,21 +96,53 @@ def sweep(path: str, repeats: int, max_grid: int = 2_000_000) -> None:
     row(f"{path} grid, {n:,} bases", wall, samples(problem, n), pin_s, extra)
 
 
+def _busy_loop(n: int) -> float:
+    """A compiled loop of floating-point work that touches no memory: what two cores give when
+    nothing is shared but the machine itself."""
+    x, total = 1.0, 0.0
+    for _ in range(n):
+        x = x * 1.0000001 + 1e-9
+        total += math.sqrt(x)
+    return total
+
+
 def thread_scaling(path: str, repeats: int) -> None:
-    """The same sweep on one thread and on every thread, alternately in this process."""
+    """The same sweep on one thread and on every thread, alternately in this process, beside the
+    same ratio for a compiled loop with nothing to share (the most this machine gives just now)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     import numba
 
     problem = load_task_file(ROOT / "examples" / path).problem
     every = numba.get_num_threads()
-    times: dict[int, list[float]] = {1: [], every: []}
+    loop = numba.njit(nogil=True)(_busy_loop)
+    n = 20_000_000
+    loop(10)
+    pool = ThreadPoolExecutor(every)
+    times: dict[tuple[str, int], list[float]] = {}
     for _ in range(repeats):
-        for threads in times:
+        for threads in (1, every):
             numba.set_num_threads(threads)
-            times[threads].append(median_time(lambda: study.run_method(problem, "grid"), 1))
+            times.setdefault(("grid", threads), []).append(
+                median_time(lambda: study.run_method(problem, "grid"), 1)
+            )
+            # the loop's whole work split over the threads, as the sweep's chunks are
+            parts = [n // threads] * threads
+            times.setdefault(("loop", threads), []).append(
+                median_time(lambda p=parts: list(pool.map(loop, p)), 1)
+            )
     numba.set_num_threads(every)
-    one, all_ = statistics.median(times[1]), statistics.median(times[every])
+    pool.shutdown()
+    ratio = {
+        kind: statistics.median(times[kind, 1]) / statistics.median(times[kind, every])
+        for kind in ("grid", "loop")
+    }
+    one, all_ = statistics.median(times["grid", 1]), statistics.median(times["grid", every])
     name = f"{path} grid, 1 vs {every} threads"
-    print(f"{name:38} {one:9.3f} s vs {all_:.3f} s: {one / all_:.2f}x")
+    print(
+        f"{name:38} {one:9.3f} s vs {all_:.3f} s: {ratio['grid']:.2f}x "
+        f"(a compiled loop with nothing shared, alongside: {ratio['loop']:.2f}x)"
+    )
 
 
 def main() -> None:

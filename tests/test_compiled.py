@@ -74,6 +74,16 @@ def test_map_on_threads_keeps_the_order_of_its_items(monkeypatch: pytest.MonkeyP
     assert compiled.map_on_threads(lambda x: x * x, list(range(50))) == [x * x for x in range(50)]
 
 
+def test_map_on_threads_inside_a_worker_runs_there(monkeypatch: pytest.MonkeyPatch) -> None:
+    # a worker waiting for items queued behind itself would wait for ever once every worker did
+    monkeypatch.setattr(compiled, "thread_count", lambda: 2)
+
+    def inner(x: int) -> list[int]:
+        return compiled.map_on_threads(lambda y: x * y, [1, 2, 3])
+
+    assert compiled.map_on_threads(inner, [1, 2, 3, 4]) == [[x, 2 * x, 3 * x] for x in [1, 2, 3, 4]]
+
+
 @pytest.mark.parametrize("ik", ["closed form", "numeric"])
 def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.MonkeyPatch, ik: str) -> None:
     ur = bp.load_robot("ur5e")
@@ -109,7 +119,9 @@ def test_chunks_on_threads_give_the_bits_of_one_thread(monkeypatch: pytest.Monke
 
     monkeypatch.setattr(evaluate._Setup, "chunk", watched)
     threaded = evaluate.evaluate(robot, task, bases, chunk_size=count // 7)
-    assert len(inside) == 8 and not any(inside)  # 8 chunks, each on a worker, each serial inside
+    # 8 chunks, each on a worker, serial inside but for the last (once no chunk is left to start,
+    # its kernels may take the threads the other worker leaves idle): both copies' bits agree
+    assert len(inside) == 8 and not any(inside[:5]) and 1 <= sum(inside) <= 2
     assert alone.feasible.any() and not alone.feasible.all()
     for f in fields(alone):
         a, b = getattr(alone, f.name), getattr(threaded, f.name)

@@ -27,6 +27,7 @@ from .kernels.short_axes import all_along, any_along, largest, smallest
 from .kernels.spatial import in_base_frames, wrap_angle
 from .kernels.symmetry import turns_about_base_vertical, yaw_sources
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
+from .kernels.turns import first_joint_outside
 from .model.ik import carry_turns
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
@@ -121,7 +122,7 @@ def make_objective(
     setup = _prepare(robot, task, criterion, n_nodes)
 
     def objective(bases: FloatArray) -> FloatArray:
-        return setup.evaluate(bases, chunk_size).cost
+        return setup.costs(bases, chunk_size)
 
     return objective
 
@@ -187,13 +188,22 @@ class _Setup:
         """The cycle ends where it starts (so a limited joint ends on the turn it started on)."""
         return bool(np.allclose(self.task.moves[-1].goal, self.task.moves[0].start, rtol=0, atol=1e-12))
 
-    def evaluate(self, bases: ArrayLike, chunk_size: int | None = None) -> Evaluation:
-        """:func:`evaluate` of bases (N, 3 | 4), chunk by chunk."""
+    def _chunks(self, bases: ArrayLike, chunk_size: int | None) -> tuple[FloatArray, list[FloatArray]]:
         base_arr = np.asarray(bases, dtype=float)
         if base_arr.ndim != 2 or base_arr.shape[1] not in (3, 4):
             raise ValueError(f"bases: expected shape (N, 3) or (N, 4), got {base_arr.shape}")
         step = max(chunk_bases(self.robot, self.task) if chunk_size is None else chunk_size, 1)
-        chunks = [base_arr[i : i + step] for i in range(0, max(len(base_arr), 1), step)]
+        return base_arr, [base_arr[i : i + step] for i in range(0, max(len(base_arr), 1), step)]
+
+    def costs(self, bases: ArrayLike, chunk_size: int | None = None) -> FloatArray:
+        """The cost alone (N,) of bases (N, 3 | 4), as in :meth:`evaluate`: what a search asks for,
+        without the other arrays of every base."""
+        _, chunks = self._chunks(bases, chunk_size)
+        return np.concatenate(map_on_threads(lambda chunk: self.chunk(chunk)["cost"], chunks))
+
+    def evaluate(self, bases: ArrayLike, chunk_size: int | None = None) -> Evaluation:
+        """:func:`evaluate` of bases (N, 3 | 4), chunk by chunk."""
+        base_arr, chunks = self._chunks(bases, chunk_size)
         parts = map_on_threads(self.chunk, chunks)  # a chunk per thread, each on serial kernels
         fields = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
         return Evaluation(
@@ -433,11 +443,11 @@ class _Setup:
         first_failure = smallest(np.where(failed, reasons, np.iinfo(np.int64).max), axis=1)
         reason = np.where(any_along(failed, axis=1), first_failure, _FEASIBLE)
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
-        low, high = robot.position_limits[:, 0], robot.position_limits[:, 1]
-        with np.errstate(invalid="ignore"):
-            outside = any_along((q < low - 1e-9) | (q > high + 1e-9), axis=1)  # (N, k, n)
-        range_joint = np.where(any_along(outside), np.argmax(outside, axis=-1), -1)
-        return q, reason.astype(np.int64), range_joint
+        n_bases, n_points, k, n = q.shape
+        range_joint = np.empty(n_bases * k, dtype=np.int64)
+        paths = np.ascontiguousarray(np.swapaxes(q, 1, 2)).reshape(n_bases * k, n_points, n)
+        first_joint_outside(paths, robot.position_limits[:, 0], robot.position_limits[:, 1], range_joint)
+        return q, reason.astype(np.int64), range_joint.reshape(n_bases, k)
 
 
 def _choose_configuration(

@@ -55,7 +55,7 @@ def thread_count() -> int:
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 _POOLS_LOCK = threading.Lock()
-_WORKER = threading.local()  # .busy: this thread is one of map_on_threads' workers
+_WORKER = threading.local()  # .unstarted: the items of its map_on_threads call not begun yet
 
 
 def _after_fork_in_child() -> None:
@@ -69,16 +69,28 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 
 
 def spread(work: int, threshold: int) -> bool:
-    """Whether a batch of ``work`` items should run on the parallel copy of a kernel: when it is
-    at least ``threshold`` and this thread is not already one of :func:`map_on_threads`' workers
-    (whose batches run side by side, each on one thread)."""
-    return work >= threshold and not getattr(_WORKER, "busy", False)
+    """Whether a batch of ``work`` items should run on the parallel copy of a kernel.
+
+    When it is at least ``threshold``, and this thread is not one of :func:`map_on_threads`'
+    workers, whose batches run side by side, each on one thread, except the last ones: once no
+    item is left to start, a worker's kernels take the threads that the others leave idle as
+    they finish, so that a pass does not end on one busy core.
+    """
+    if work < threshold:
+        return False
+    unstarted = getattr(_WORKER, "unstarted", None)
+    return unstarted is None or unstarted[0] == 0
 
 
-def _as_worker(fn: Callable[[T], R]) -> Callable[[T], R]:
+def _as_worker(fn: Callable[[T], R], unstarted: list[int]) -> Callable[[T], R]:
     def run(item: T) -> R:
-        _WORKER.busy = True
-        return fn(item)
+        with _POOLS_LOCK:
+            unstarted[0] -= 1
+        _WORKER.unstarted = unstarted
+        try:
+            return fn(item)
+        finally:
+            _WORKER.unstarted = None
 
     return run
 
@@ -88,14 +100,16 @@ def map_on_threads(fn: Callable[[T], R], items: Sequence[T]) -> list[R]:
 
     For batches that each go through numpy and compiled (``nogil``) kernels: a whole batch per
     thread keeps both cores busy through the numpy steps too, where numba's ``prange`` inside one
-    batch leaves them serial. Inside a worker every kernel runs its serial copy (:func:`spread`).
-    The results come in the order of ``items``, each computed exactly as on one thread.
+    batch leaves them serial. Inside a worker every kernel runs its serial copy until the last
+    items (:func:`spread`), and a call of this function runs its items there, one after another.
+    The results come in the order of ``items``, each computed exactly as on one thread (the
+    serial and parallel copies of a kernel give the same bits).
     """
     threads = thread_count()
-    if threads < 2 or len(items) < 2:
+    if threads < 2 or len(items) < 2 or getattr(_WORKER, "unstarted", None) is not None:
         return [fn(item) for item in items]
     with _POOLS_LOCK:
         if threads not in _POOLS:
             _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="baseplace")
         pool = _POOLS[threads]
-    return list(pool.map(_as_worker(fn), items))
+    return list(pool.map(_as_worker(fn, [len(items)]), items))

@@ -16,8 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..kernels.chain import Chain, FloatArray
 from ..kernels.ik_wrist import WRIST_BRANCHES, wrist_point_ik
 from ..kernels.reasons import Reason
-from ..kernels.short_axes import all_along
-from ..kernels.turns import carry_turns_in_place
+from ..kernels.turns import carry_turns_in_place, fit_turns_in_place
 
 
 def is_pose(targets: NDArray[np.float64]) -> bool:
@@ -112,16 +111,13 @@ def fit_position_limits(
     within : ndarray of bool, shape (...)
         Whether every joint is inside its range.
     """
-    q = np.array(q, dtype=float)
+    out = np.array(q, dtype=float)
     low, high = limits[:, 0], limits[:, 1]
     limited = np.isfinite(low) & np.isfinite(high) & revolute
-    middle = np.where(limited, 0.5 * (np.where(limited, low, 0.0) + np.where(limited, high, 0.0)), 0.0)
-    turns = np.round((q - middle) / (2 * np.pi))
-    shifted = q - 2 * np.pi * turns
-    q = np.where(limited, shifted, q)
-    tol = 1e-9
-    within = all_along((q >= low - tol) & (q <= high + tol) | np.isnan(q))
-    return q, within
+    flat = np.ascontiguousarray(out.reshape(-1, out.shape[-1]))
+    within = np.empty(len(flat), dtype=np.bool_)
+    fit_turns_in_place(flat, np.asarray(low, dtype=float), np.asarray(high, dtype=float), limited, within)
+    return flat.reshape(out.shape), within.reshape(out.shape[:-1])
 
 
 def carry_turns(q: ArrayLike, limits: FloatArray, revolute: NDArray[np.bool_]) -> FloatArray:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..distributed import TASK_CHUNKS, dask_objective, evaluate_on_dask
-from ..evaluate import chunk_bases, evaluate
+from ..evaluate import chunk_bases, evaluate, make_objective
 from ..evaluation import Evaluation
 from ..model.robot import RobotModel
 from ..model.task import Criterion, Task
@@ -29,6 +29,10 @@ LOCAL = "local"
 #: Evaluator chunks (:func:`~baseplace.evaluate.chunk_bases`) per step of a sweep in this process:
 #: one objective call of the exhaustive search, one progress step of the cost maps.
 SWEEP_CHUNKS = 8
+#: Steps of an exhaustive search in this process evaluated in one pass over the threads: a pass
+#: ends when its last thread does, so fewer, longer passes leave a core idle less often. Only
+#: the costs are kept, so memory does not grow with it.
+READ_AHEAD_STEPS = 4
 #: Dask tasks per worker thread in one round trip: keeps every worker busy while a round ends.
 TASKS_PER_THREAD = 2
 #: Longest wait [s] for a scheduler to answer.
@@ -101,6 +105,16 @@ class Remote:
         size = self.task_size(robot, task)
         objective = dask_objective(robot, task, criterion, client=self.client, chunk_size=size)
         return ReadAhead(objective, problem.space, self.block(robot, task), start)
+
+
+def local_grid_objective(
+    problem: PlacementProblem, criterion: Criterion, start: int = 0
+) -> Callable[[FloatArray], FloatArray]:
+    """The exhaustive search's objective in this process: :data:`READ_AHEAD_STEPS` of its steps
+    at a time (see :class:`ReadAhead`), from flat index ``start`` on (a resumed search)."""
+    robot, task = problem.robot, problem.task
+    block = READ_AHEAD_STEPS * sweep_chunk(robot, task)
+    return ReadAhead(make_objective(robot, task, criterion), problem.space, block, start)
 
 
 def local_evaluator() -> Evaluator:

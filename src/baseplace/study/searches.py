@@ -18,7 +18,7 @@ from ..search.objective import sanitize_costs
 from ..search.result import build_result
 from .checks import DEFAULT_MAX_GRID, check_grid_size
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
-from .remote import Remote, sweep_chunk
+from .remote import Remote, local_grid_objective, sweep_chunk
 from .store import SweepStore
 
 #: The array of a stored exhaustive search: one criterion's cost per base.
@@ -127,6 +127,8 @@ def run_method(
     else:
         if info.exhaustive and remote is not None:
             objective = remote.grid_objective(problem, criterion)
+        elif info.exhaustive:
+            objective = local_grid_objective(problem, criterion)
         else:
             objective = make_objective(problem.robot, problem.task, criterion)
         try:
@@ -162,11 +164,12 @@ def _stored_sweep(
     step = sweep_chunk(problem.robot, problem.task)
     content = f"cost of {criterion.kind}, gamma {criterion.gamma!r}"
     disk = SweepStore(store, problem, criterion, ("auto",), step, COST, content)
-    if remote is not None:  # reading ahead from the first step not on disk yet
-        resume = int(np.argmin(disk.done)) if not disk.done.all() else len(disk.done)
+    # reading ahead from the first step not on disk yet
+    resume = int(np.argmin(disk.done)) if not disk.done.all() else len(disk.done)
+    if remote is not None:
         objective = remote.grid_objective(problem, criterion, resume * step)
     else:
-        objective = make_objective(problem.robot, problem.task, criterion)
+        objective = local_grid_objective(problem, criterion, resume * step)
     cost = disk.arrays["cost"][0]
     history: list[float] = []
     calls = 0
