@@ -146,3 +146,23 @@ def test_a_forked_child_starts_its_own_threads() -> None:
                 os._exit(0 if ok else 1)
         _, status = os.waitpid(pid, 0)
     assert os.waitstatus_to_exitcode(status) == 0
+
+
+def test_a_forked_child_of_a_process_with_threads_runs_its_kernels_serially() -> None:
+    if not hasattr(os, "fork"):
+        pytest.fail("this test needs os.fork (POSIX)")
+    robot = bp.load_robot("paper-arm")
+    samples = np.zeros((dynamics.PARALLEL_SAMPLES, 6))
+    robot.inverse_dynamics(samples, samples, samples)  # numba's threads started here
+    task = bp.Task((bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
+    bases = np.column_stack([np.linspace(-0.5, 0.5, 5000), np.zeros(5000), np.zeros(5000)])
+    pid = os.fork()
+    if pid == 0:  # GNU OpenMP started again here would end the child with status 1
+        signal.alarm(60)
+        try:
+            ok = compiled.spread(10**9, 1) is False
+            ok = ok and bool(np.isfinite(evaluate.evaluate(robot, task, bases).cost).any())
+        finally:
+            os._exit(0 if ok else 3)
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0

@@ -58,11 +58,21 @@ _POOLS_LOCK = threading.Lock()
 _WORKER = threading.local()  # .unstarted: the items of its map_on_threads call not begun yet
 
 
+_SERIAL_ONLY = False  # a forked child of a process that started numba's threads
+
+
 def _after_fork_in_child() -> None:
-    """A forked child has none of the pools' threads, and maybe a lock held by one of them."""
-    global _POOLS_LOCK
+    """A forked child has none of the pools' threads, and maybe a lock held by one of them. Nor
+    can it start numba's threads again when its parent had started them (GNU OpenMP is not
+    fork-safe: numba would end the process), so its kernels all run their serial copies."""
+    global _POOLS_LOCK, _SERIAL_ONLY
     _POOLS.clear()
     _POOLS_LOCK = threading.Lock()
+    try:
+        numba.threading_layer()
+    except ValueError:  # the parent never started them
+        return
+    _SERIAL_ONLY = True
 
 
 os.register_at_fork(after_in_child=_after_fork_in_child)
@@ -74,9 +84,10 @@ def spread(work: int, threshold: int) -> bool:
     When it is at least ``threshold``, and this thread is not one of :func:`map_on_threads`'
     workers, whose batches run side by side, each on one thread, except the last ones: once no
     item is left to start, a worker's kernels take the threads that the others leave idle as
-    they finish, so that a pass does not end on one busy core.
+    they finish, so that a pass does not end on one busy core. Never in a forked child of a
+    process that started numba's threads.
     """
-    if work < threshold:
+    if work < threshold or _SERIAL_ONLY:
         return False
     unstarted = getattr(_WORKER, "unstarted", None)
     return unstarted is None or unstarted[0] == 0
