@@ -6,10 +6,12 @@
 2. A space within the limit is evaluated whole (the lattice is not evaluated twice): the exact
    optimum and the cost map, certified :data:`~.result.EXACT`.
 3. Otherwise coarse-to-fine and differential evolution share the budget and the cache
-   (:func:`shares`), and a check evaluates every base within :func:`check_radius` grid steps of
-   the best one, moving on to any cheaper base it finds, until it finds none (certified) or the
-   budget is spent (:data:`~.result.NOT_CONFIRMED`). The certificate also says whether the two
-   searches, which start from nothing in common, ended at the same base.
+   (:func:`shares`), lines along each axis through the best base look for an optimum on a face
+   of the space (:func:`_axis_lines`), and a check evaluates every base within
+   :func:`check_radius` grid steps of the best one, moving on to any cheaper base it finds,
+   until it finds none (certified) or the budget is spent (:data:`~.result.NOT_CONFIRMED`). The
+   certificate also says whether the two searches, which start from nothing in common, ended
+   at the same base.
 
 A caller's ``starts`` (bases worth searching from: the study layer gives the bases beneath each
 target) go to coarse-to-fine before its lattice's starts (see :mod:`.coarse_to_fine`).
@@ -25,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import coarse_to_fine, de
-from .local import IntArray, Prober, Spent
+from .local import IntArray, Prober, Spent, descend
 from .objective import CachedObjective, Objective
 from .result import (
     EXACT,
@@ -39,6 +41,11 @@ from .result import (
 )
 from .space import SWEEP_CHUNK, SearchSpace
 from .strategy import check_budget, make_rng
+
+#: Values along each position axis at which :func:`_axis_lines` probes through the best base
+#: (both ends included): optima often lie on a face of the space (the highest pedestal, the
+#: edge of the floor), where neither search's local steps may reach from an optimum inside.
+LINE_VALUES = 6
 
 #: The exhaustive search is chosen when this machine evaluates the whole space in about this
 #: long [s], at the rate measured on the coarse lattice.
@@ -245,6 +252,7 @@ def _portfolio(
         )
         flat = int(space.ravel(found.best_indices)) if found.feasible else -1
         info["de"] = _best_record(space, found.best_cost, flat)
+    _phase(probe, total - reserve, lambda: _axis_lines(probe, LINE_VALUES))
     certificate = _check(probe, radius, info)
     # budget left after the check: more coarse-to-fine (new lattices and starts), keeping enough
     # for a check of any cheaper base it finds (nothing, while nothing feasible is known)
@@ -272,6 +280,29 @@ def _phase(probe: Prober, end: int, search: Callable[[], None]) -> None:
             raise
     finally:
         cache.set_budget(total)
+
+
+def _axis_lines(probe: Prober, count: int) -> None:
+    """Probe ``count`` evenly spaced values of every position axis through the best base, the
+    other coordinates held; descend (:func:`~.local.descend`) from the cheapest if it is cheaper.
+    A line crosses the basins the searches' lattices and populations missed at the space's
+    faces: on one of the benchmark's million-base tasks both searches ended at the bottom face
+    of the space, 8% above the optimum straight above them on the top face."""
+    cache, space = probe.cache, probe.space
+    if cache.best_flat < 0:
+        return
+    best, before = space.unravel(np.int64(cache.best_flat)), cache.best_cost
+    lines = []
+    for axis in probe.position_axes:
+        for value in np.unique(np.linspace(0, space.shape[axis] - 1, count).round().astype(np.intp)):
+            point = best.copy()
+            point[axis] = value
+            lines.append(point)
+    points = np.unique(np.array(lines), axis=0)
+    costs = probe.costs(points)
+    k = int(np.argmin(costs))
+    if costs[k] < before:
+        descend(probe, points[k], float(costs[k]), 2)
 
 
 def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:
