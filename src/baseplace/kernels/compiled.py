@@ -18,6 +18,7 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
 import numba
+from numba.np.ufunc.parallel import threading_layer
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -69,7 +70,7 @@ def _after_fork_in_child() -> None:
     _POOLS.clear()
     _POOLS_LOCK = threading.Lock()
     try:
-        numba.threading_layer()
+        threading_layer()
     except ValueError:  # the parent never started them
         return
     _SERIAL_ONLY = True
