@@ -15,7 +15,7 @@ import threading
 import types
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numba
 from numba.np.ufunc.parallel import threading_layer
@@ -70,7 +70,7 @@ def _after_fork_in_child() -> None:
     _POOLS.clear()
     _POOLS_LOCK = threading.Lock()
     try:
-        threading_layer()
+        cast(Callable[[], str], threading_layer)()  # ValueError until they are started
     except ValueError:  # the parent never started them
         return
     _SERIAL_ONLY = True
