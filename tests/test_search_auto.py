@@ -48,8 +48,9 @@ FOOT = np.array([0.24, -0.36])
 
 def face(bases: np.ndarray) -> np.ndarray:
     """A broad basin whose lowest point, 2.3, is on the bottom face (z = -0.5) above FOOT, and the
-    optimum, 2.0, on the top face straight above it, in a column 0.06 m across and 0.04 m deep:
-    what a pedestal's best height at the top of its range looks like."""
+    optimum, 2.0, on the top face straight above it, in a column 0.04 m deep and narrower than a
+    grid step (3 bases of the test's grid): what a pedestal's best height at the top of its
+    range looks like."""
     b = np.asarray(bases, dtype=float)
     broad = 2.3 + np.sum((b[:, :2] - FOOT) ** 2, axis=1) + 0.5 * (b[:, 2] + 0.5)
     column = (np.abs(b[:, :2] - FOOT).max(axis=1) < 0.03) & (b[:, 2] >= 0.46)
@@ -174,7 +175,7 @@ def test_auto_given_a_limit_below_the_space_runs_the_portfolio() -> None:
 def test_an_optimum_on_the_far_face_of_a_volume_is_found(seed: int) -> None:
     space = SearchSpace.from_ranges({"x": "-1:0.04:1", "y": "-1:0.04:1", "z": "-0.5:0.02:0.5"})
     truth = exhaustive(face, space)
-    assert truth.best_cost == 2.0 and np.mean(truth.cost_map == 2.0) < 2e-4  # 18 of 132,651 bases
+    assert truth.best_cost == 2.0 and np.sum(truth.cost_map == 2.0) == 3  # of 132,651 bases
     found = run_search("auto", face, space, seed=seed, max_exhaustive=0)  # 2,000 evaluations
     assert found.best_cost == truth.best_cost
 

@@ -22,9 +22,8 @@ def fit_turns_in_place(
 ) -> None:
     """For each joint vector of ``q`` (B, n), every ``limited`` joint takes the turn of its angle
     nearest the middle of ``[low, high]``; ``within`` (B,) says whether every joint then lies in
-    its range (to :data:`RANGE_TOLERANCE`; a NaN counts as inside). Done on the threads of a
-    batch of bases, not under the interpreter: an IK step of a sweep is this and a few
-    comparisons."""
+    its range (to :data:`RANGE_TOLERANCE`; a NaN counts as inside). Compiled because every IK
+    call of a sweep does it: as numpy, it took ten passes over each chunk's solutions."""
     turn = 2.0 * math.pi
     for b in range(q.shape[0]):
         inside = True
