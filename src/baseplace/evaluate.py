@@ -433,10 +433,11 @@ class _Setup:
             q, reasons = result.q, result.reason
         # limited joints follow the cycle point to point, the short way where their range allows;
         # a closed cycle (it ends where it starts) ends on the same turn, so that it can repeat
-        q = np.swapaxes(carry_turns(np.swapaxes(q, 1, 2), robot.position_limits, robot.revolute), 1, 2)
+        paths = np.ascontiguousarray(carry_turns(np.swapaxes(q, 1, 2), robot.position_limits, robot.revolute))
         if self.closed_cycle:
             limited = robot.revolute & np.all(np.isfinite(robot.position_limits), axis=-1)
-            q[:, -1] = np.where(limited, q[:, 0], q[:, -1])
+            paths[:, :, -1] = np.where(limited, paths[:, :, 0], paths[:, :, -1])
+        q = np.swapaxes(paths, 1, 2)  # (N, 2M, k, n), a view of the paths (N, k, 2M, n)
         # a configuration fails at its most basic failure over the cycle's points: a point out of
         # reach is reported as such even if another point only breaks a joint's range
         failed = reasons != _FEASIBLE
@@ -445,8 +446,8 @@ class _Setup:
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
         n_bases, n_points, k, n = q.shape
         range_joint = np.empty(n_bases * k, dtype=np.int64)
-        paths = np.ascontiguousarray(np.swapaxes(q, 1, 2)).reshape(n_bases * k, n_points, n)
-        first_joint_outside(paths, robot.position_limits[:, 0], robot.position_limits[:, 1], range_joint)
+        flat = paths.reshape(n_bases * k, n_points, n)
+        first_joint_outside(flat, robot.position_limits[:, 0], robot.position_limits[:, 1], range_joint)
         return q, reason.astype(np.int64), range_joint.reshape(n_bases, k)
 
 
