@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+import plotly.offline
 import pytest
 from helpers import example_robot_data
 
@@ -20,10 +21,13 @@ from baseplace.cli import main
 from baseplace.io.taskfile import load_task_file
 from baseplace.kernels.reasons import Reason
 from baseplace.report import PLOT_IDS, render
+from baseplace.report import page as page_module
+from baseplace.report.page import plotly_javascript
 from baseplace.search import SearchSpace
 from baseplace.study.report_data import LIMIT_SHARE, TIE_DISTANCE_M, cost_map, distant_tie
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
 ARM = bp.load_robot("paper-arm")
 TASK = bp.Task(moves=(bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
 PROBLEM = bp.PlacementProblem(
@@ -158,13 +162,36 @@ def test_the_page_is_one_self_contained_file(tmp_path: Path) -> None:
     for plot in PLOT_IDS:
         assert f'id="{plot}"' in page
     assert not re.search(r"<script[^>]+src=|<link[^>]+href=|<img[^>]+src=\"?http", page)
-    assert "plotly.js v" in page[:20_000]  # plotly's own bundle, embedded in the head
+    assert plotly_javascript() in page  # embedded in the head
     written = bp.write_report(report, tmp_path)
     assert sorted(Path(f).name for f in written) == ["report.html", "report.json"]
     document = json.loads((tmp_path / "report.json").read_text())
     assert document["recommended"]["base"] == pytest.approx(list(report.recommended.bases[0][:3]))
     assert document["cost_map"]["slices"][0]["cost"][0][0] is None  # infeasible corner: null, not 0
     assert len(document["cycles"]) == 2 and document["warnings"] == report.warnings
+
+
+def test_the_page_embeds_the_partial_bundle_built_from_plotlys_own_plotly_js(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`make` builds plotly-bundle/'s pinned plotly.js: a page embeds it when the installed plotly
+    ships that version (`make test`'s newest versions), and plotly's full bundle when it does not
+    (the oldest versions, `make test-min`) or when nothing was built. (Run outside `make test`
+    with nothing built, the first check fails: `make src/baseplace/report/plotly-partial.min.js`.)"""
+    version = plotly.offline.get_plotlyjs_version()
+    full = plotly.offline.get_plotlyjs()
+    pinned = json.loads((ROOT / "plotly-bundle" / "package.json").read_text())["dependencies"]["plotly.js"]
+    if version == pinned:
+        embedded = plotly_javascript()
+        assert embedded.startswith(f"/* plotly.js {version}: ") and len(embedded) < len(full) / 2
+    else:
+        assert plotly_javascript() == full
+    other = tmp_path / "plotly-partial.min.js"
+    other.write_text("/* plotly.js 0.0.1: the traces of plotly-bundle/entry.js */\nvar Plotly = {};\n")
+    monkeypatch.setattr(page_module, "PARTIAL_BUNDLE", other)
+    assert plotly_javascript() == full
+    monkeypatch.setattr(page_module, "PARTIAL_BUNDLE", tmp_path / "not-built.js")
+    assert plotly_javascript() == full
 
 
 def test_report_command_writes_the_page_and_prints_the_recommendation(

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import plotly.offline
 import pytest
 from helpers import MEASURED, example_robot_data
 from PIL import Image
@@ -22,6 +23,7 @@ from playwright.sync_api import Browser, Page, sync_playwright
 
 from baseplace.cli import main
 from baseplace.report import PLOT_IDS
+from baseplace.report.page import plotly_javascript
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 #: As root, Chromium needs --no-sandbox; WebGL (the 3-D view) renders in software; and with the
@@ -91,6 +93,10 @@ ARM_X = (
 )
 
 
+#: The trace types of the page's plots.
+TRACE_TYPES = "ids => ids.flatMap(id => document.getElementById(id).data.map(t => t.type || 'scatter'))"
+
+
 def _arm_x(page: Page) -> str:
     found: str = page.evaluate(ARM_X)
     return found
@@ -113,6 +119,10 @@ def test_the_report_is_drawn_and_its_arm_moves(browser: Browser, tmp_path: Path,
     canvas = page.locator("#cell-3d canvas").first.bounding_box()
     assert canvas is not None and canvas["width"] > 100
     assert "Recommended base" in page.inner_text("#recommendation")
+    # the plotly.js embedded (a partial bundle where `make` built it) knows every trace type drawn
+    drawn = page.evaluate(TRACE_TYPES, list(PLOT_IDS))
+    assert {"heatmap", "scatter", "scatter3d", "mesh3d"} <= set(drawn)
+    assert set(drawn) <= set(page.evaluate("() => Object.keys(Plotly.PlotSchema.get().traces)"))
     best = json.loads(page_file.with_name("report.json").read_text())["best"]
     if "clearance_m" in best:  # a cell: the page says how near the recommended cycle comes, and to what
         assert f"{100 * best['clearance_m']:.1f} cm: {best['nearest']}" in page.inner_text("#clearance")
@@ -147,6 +157,8 @@ GL_PIXELS_PER_CSS_PIXEL = (
 def test_example3s_report_size_and_opening_time(browser: Browser, tmp_path: Path) -> None:
     page_file = _report(tmp_path, "example3.yaml")
     size_mb = page_file.stat().st_size / 1e6
+    partial = plotly_javascript() != plotly.offline.get_plotlyjs()
+    bundle = "the partial plotly.js bundle" if partial else "plotly's full bundle"
     times = []
     for _ in range(3):
         page, errors, seconds = _open(browser, page_file)
@@ -162,6 +174,6 @@ def test_example3s_report_size_and_opening_time(browser: Browser, tmp_path: Path
     dense.close()
     MEASURED.append(
         f"Example 3's report (40,401-base map): {size_mb:.1f} MB, opened with every plot drawn in "
-        f"{np.median(times):.2f} s (median of 3; {min(times):.2f}-{max(times):.2f} s)"
+        f"{np.median(times):.2f} s (median of 3; {min(times):.2f}-{max(times):.2f} s), with {bundle}"
     )
     assert size_mb < 10  # the issue's bound on the page itself, which this test's data fixes

@@ -1,6 +1,6 @@
 """One self-contained HTML page of a :class:`~baseplace.study.report_data.Report`: the summary, the
 cost map, the cell in 3-D, the cycle's plots and the strategies' table, with plotly's JavaScript
-embedded so that it opens with no network."""
+embedded so that it opens with no network (:func:`plotly_javascript`)."""
 
 from __future__ import annotations
 
@@ -42,6 +42,28 @@ td:first-child, th:first-child { text-align: left; }
 _GL_PIXEL_RATIO = (
     "Plotly.setPlotConfig({plotGlPixelRatio: Math.min(2, Math.max(1, window.devicePixelRatio || 1))});"
 )
+
+
+#: The part of plotly.js that the page draws with, which ``make`` builds from ``plotly-bundle/``
+#: (the Makefile writes its first line, which names the plotly.js it was built from): the browser
+#: runs all of a bundle before it draws anything, and the full one holds every trace type.
+PARTIAL_BUNDLE = Path(__file__).with_name("plotly-partial.min.js")
+
+
+def plotly_javascript() -> str:
+    """The plotly.js that a page embeds.
+
+    The partial bundle when it was built from the plotly.js version that the installed plotly
+    ships (the version its figures are written for), otherwise plotly's full bundle.
+    """
+    try:
+        with PARTIAL_BUNDLE.open(encoding="utf-8") as bundle:
+            banner = bundle.readline()
+            if banner.startswith(f"/* plotly.js {plotly.offline.get_plotlyjs_version()}: "):
+                return banner + bundle.read()
+    except OSError:  # not built: an installation without Node.js
+        pass
+    return str(plotly.offline.get_plotlyjs())
 
 
 def write_report(report: Report, out: Path) -> list[str]:
@@ -92,7 +114,7 @@ def render(report: Report) -> str:
     return (
         '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         f"<title>baseplace report: {name}</title>\n<style>{_STYLE}</style>\n"
-        f'<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>\n'
+        f'<script type="text/javascript">{plotly_javascript()}</script>\n'
         f"<script>{_GL_PIXEL_RATIO}</script>\n"
         "</head>\n<body>\n" + "\n".join(sections) + "\n</body>\n</html>\n"
     )
