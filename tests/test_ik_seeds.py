@@ -1,14 +1,21 @@
 """The seed tables of numeric IK: starts near each target on every branch, checked against the
-closed form of the UR5e (an independent solver of the same chain)."""
+closed form of the UR5e (an independent solver of the same chain); the branch signs, against the
+same signs taken on Pinocchio's joint frames."""
 
 from __future__ import annotations
 
 import dataclasses
 import pickle
+import warnings
 
 import numpy as np
+import pinocchio as pin
+import pytest
+from helpers import example_robot_data, pinocchio_model
 
 from baseplace import RobotModel, load_robot
+from baseplace.io.urdf import RobotFileWarning, load_urdf
+from baseplace.kernels.chain import PRISMATIC
 from baseplace.kernels.ik_levenberg import chain_reach
 from baseplace.model.ik_numeric import NumericIK
 from baseplace.model.ik_seeds import PER_BRANCH, SeedTable
@@ -94,3 +101,109 @@ def test_a_solver_with_another_seed_builds_its_own_tables() -> None:
     dataclasses.replace(numeric, ik=other).inverse_kinematics(targets)
     key = next(iter(ik._tables))
     assert not np.array_equal(other._tables[key].q, ik._tables[key].q)
+
+
+def _reference_codes(robot: RobotModel, q: np.ndarray) -> np.ndarray:
+    """The branch signs of the numeric IK's definitions, from Pinocchio's joint frames (``oMi``)
+    and its tool frame, in plain numpy: an implementation independent of baseplace's kernels."""
+    ik = robot.ik
+    assert isinstance(ik, NumericIK)
+    chain, branches = robot.chain, ik.branches
+    model = pinocchio_model(chain)
+    tool = pin.SE3(np.array(chain.tool_rotation), np.array(chain.tool_translation))
+    data = model.createData()
+    codes = []
+    for row in q + chain.joint_offset:
+        pin.forwardKinematics(model, data, row)
+        frames = [data.oMi[j + 1] for j in branches.joints]
+        z = [f.rotation[:, 2] for f in frames]
+        o = [f.translation for f in frames]
+        wrist = o[4] if len(o) >= 5 else (data.oMi[chain.n_joints] * tool).translation
+        code = 0
+        if branches.shoulder:
+            code = 2 * code + int(np.dot(wrist - o[0], np.cross(z[0], z[1])) < 0)
+        if branches.elbow:
+            line = (o[3] if branches.planar_arm else wrist) - o[1]
+            elbow = o[2] - o[1]
+            line, elbow = line - line @ z[1] * z[1], elbow - elbow @ z[1] * z[1]
+            code = 2 * code + int((elbow - (elbow @ line) / (line @ line) * line) @ z[0] < 0)
+        if branches.wrist:
+            code = 2 * code + int(np.cross(z[3], z[5]) @ z[4] < 0)
+        codes.append(code)
+    return np.array(codes)
+
+
+@pytest.mark.parametrize(
+    "urdf, tip",
+    [
+        ("panda_description/urdf/panda.urdf", "panda_link8"),
+        ("so_arm_description/urdf/so100.urdf", None),
+        ("z1_description/urdf/z1.urdf", "link06"),
+        ("xarm_description/urdf/xarm7.urdf", None),
+    ],
+)
+def test_the_compiled_branch_signs_are_pinocchios(urdf: str, tip: str | None) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotFileWarning)
+        robot = load_urdf(example_robot_data(urdf), tip=tip)
+    assert isinstance(robot.ik, NumericIK)
+    low, high = robot.position_limits.T
+    q = np.random.default_rng(5).uniform(
+        np.maximum(low, -np.pi), np.minimum(high, np.pi), (300, robot.n_joints)
+    )
+    codes = robot.ik.branches.code(robot.chain, q)
+    np.testing.assert_array_equal(codes, _reference_codes(robot, q))
+    assert len(np.unique(codes)) > 1  # the arm has branches, and the draws visit several
+    # leading batch axes are kept
+    np.testing.assert_array_equal(
+        robot.ik.branches.code(robot.chain, q.reshape(3, 100, -1)), codes.reshape(3, 100)
+    )
+
+
+def test_the_numeric_ur5es_branch_signs_are_pinocchios() -> None:
+    _, numeric = numeric_ur()
+    q = np.random.default_rng(6).uniform(-np.pi, np.pi, (300, 6))
+    codes = numeric.ik.branches.code(numeric.chain, q)
+    np.testing.assert_array_equal(codes, _reference_codes(numeric, q))
+    assert set(codes) == set(range(8))  # shoulder, elbow (of a planar arm) and wrist all used
+
+
+def test_branch_signs_where_a_prismatic_joint_carries_the_wrist_point() -> None:
+    """The so100 with its joint 5 made prismatic: the wrist point (that joint's origin) moves
+    along its axis, as in Pinocchio's frames."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotFileWarning)
+        so100 = load_urdf(example_robot_data("so_arm_description/urdf/so100.urdf"))
+    joint_type = so100.chain.joint_type.copy()
+    joint_type[4] = PRISMATIC
+    robot = dataclasses.replace(so100, chain=dataclasses.replace(so100.chain, joint_type=joint_type))
+    q = np.random.default_rng(7).uniform(-1.5, 1.5, (300, robot.n_joints))
+    np.testing.assert_array_equal(robot.ik.branches.code(robot.chain, q), _reference_codes(robot, q))
+
+
+def test_a_degenerate_elbow_gets_a_branch_not_an_error() -> None:
+    """With every placement at the base's origin the elbow's line has no length: the sign is NaN,
+    which is not negative, as in numpy."""
+    _, numeric = numeric_ur()
+    chain = dataclasses.replace(
+        numeric.chain,
+        joint_translation=np.zeros_like(numeric.chain.joint_translation),
+        tool_translation=np.zeros(3),
+    )
+    codes = numeric.ik.branches.code(chain, np.zeros((3, 6)))
+    with np.errstate(all="ignore"):
+        np.testing.assert_array_equal(
+            codes, _reference_codes(dataclasses.replace(numeric, chain=chain), np.zeros((3, 6)))
+        )
+
+
+def test_branch_signs_refuse_joints_the_chain_lacks() -> None:
+    _, numeric = numeric_ur()
+    ik = numeric.ik
+    assert isinstance(ik, NumericIK)
+    with pytest.raises(ValueError, match="joints"):
+        dataclasses.replace(ik.branches, joints=(0, 1, 9)).code(numeric.chain, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="joints"):
+        dataclasses.replace(ik.branches, joints=(0, 1, 2)).code(numeric.chain, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="q: expected"):
+        ik.branches.code(numeric.chain, np.zeros((2, 7)))

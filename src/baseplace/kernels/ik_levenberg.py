@@ -37,6 +37,9 @@ ACTIVE_SET_PASSES = 3
 STALL_ITERATIONS = 10
 STALL_ERROR = 1e-4
 
+#: A chain as :func:`tool_and_jacobian` takes it (:func:`chain_arrays`).
+ChainArrays = tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]
+
 
 @numba.njit(cache=True, nogil=True, fastmath={"contract"})
 def tool_and_jacobian(
@@ -298,7 +301,7 @@ def refine(
     rows: int,
     low: FloatArray,
     high: FloatArray,
-    arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
+    arrays: ChainArrays,
     max_iterations: int,
     stall_iterations: int,
     work: tuple[np.ndarray, ...],
@@ -357,7 +360,7 @@ def _refine_all(
     high: FloatArray,
     reach: float,
     origin: FloatArray,
-    arrays: tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray],
+    arrays: ChainArrays,
     max_iterations: int,
     stall_iterations: NDArray[np.int64],
     q: FloatArray,
@@ -396,6 +399,19 @@ def _refine_all(
 _refine_serial, _refine_parallel = serial_and_parallel(_refine_all, cache=True, nogil=True)
 #: Targets x starts below which the solver runs on one thread.
 PARALLEL_STARTS = 256
+
+
+def chain_arrays(chain: Chain) -> ChainArrays:
+    """The chain as :func:`tool_and_jacobian` takes it: joint offsets, placements' rotations and
+    translations, which joints are prismatic, the tool's rotation and translation."""
+    return (
+        np.ascontiguousarray(chain.joint_offset, dtype=float),
+        np.ascontiguousarray(chain.joint_rotation, dtype=float),
+        np.ascontiguousarray(chain.joint_translation, dtype=float),
+        np.ascontiguousarray(chain.joint_type == PRISMATIC),
+        np.ascontiguousarray(chain.tool_rotation, dtype=float),
+        np.ascontiguousarray(chain.tool_translation, dtype=float),
+    )
 
 
 def chain_reach(chain: Chain, limits: FloatArray) -> tuple[float, FloatArray]:
@@ -447,14 +463,7 @@ def solve_from_starts(
     )
     targets_p = np.ascontiguousarray(targets[:, :3, 3] if pose else targets)
     reach, origin = chain_reach(chain, limits)
-    arrays = (
-        np.ascontiguousarray(chain.joint_offset, dtype=float),
-        np.ascontiguousarray(chain.joint_rotation, dtype=float),
-        np.ascontiguousarray(chain.joint_translation, dtype=float),
-        np.ascontiguousarray(chain.joint_type == PRISMATIC),
-        np.ascontiguousarray(chain.tool_rotation, dtype=float),
-        np.ascontiguousarray(chain.tool_translation, dtype=float),
-    )
+    arrays = chain_arrays(chain)
     q = np.empty(starts.shape)
     converged = np.empty(starts.shape[:2], dtype=np.bool_)
     stall = np.broadcast_to(np.asarray(stall_iterations, dtype=np.int64), starts.shape[1])

@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
+from ..kernels.ik_branches import branch_codes
 from ..kernels.ik_levenberg import STALL_ITERATIONS, chain_reach, solve_from_starts
 from ..kernels.kinematics import forward_kinematics
 from ..kernels.reasons import Reason
@@ -102,32 +103,12 @@ class Branches:
         return tuple("-".join(p) for p in itertools.product(*parts)) if parts else ("any",)
 
     def code(self, chain: Chain, q: FloatArray) -> NDArray[np.int64]:
-        """Index into :attr:`names` of the branch of each solution q (..., n)."""
-        j = self.joints
-        kinematics = forward_kinematics(chain, q)
-        frames = np.take(kinematics.frames, list(j), axis=-3)  # (..., len(j), 4, 4)
-        z = frames[..., :3, 2]
-        o = frames[..., :3, 3]
-        wrist = o[..., 4, :] if len(j) >= 5 else kinematics.tool[..., :3, 3]
-        code = np.zeros(q.shape[:-1], dtype=np.int64)
-        if self.shoulder:
-            ahead = np.einsum("...i,...i", wrist - o[..., 0, :], np.cross(z[..., 0, :], z[..., 1, :]))
-            code = 2 * code + (ahead < 0)
-        if self.elbow:
-            # in the arm's plane (square to joint 2's axis): offsets along the axis do not count
-            z2 = z[..., 1, :]
-            # the arm's end: joint 4's axis on a planar arm, else the wrist point
-            line = (o[..., 3, :] if self.planar_arm else wrist) - o[..., 1, :]
-            elbow = o[..., 2, :] - o[..., 1, :]
-            line = line - np.einsum("...i,...i", line, z2)[..., None] * z2
-            elbow = elbow - np.einsum("...i,...i", elbow, z2)[..., None] * z2
-            along = np.einsum("...i,...i", elbow, line) / np.einsum("...i,...i", line, line)
-            above = np.einsum("...i,...i", elbow - along[..., None] * line, z[..., 0, :])
-            code = 2 * code + (above < 0)
-        if self.wrist:
-            flip = np.einsum("...i,...i", np.cross(z[..., 3, :], z[..., 5, :]), z[..., 4, :])
-            code = 2 * code + (flip < 0)
-        return code
+        """Index into :attr:`names` of the branch of each solution q (..., n) (compiled:
+        :func:`~baseplace.kernels.ik_branches.branch_codes`)."""
+        q = np.asarray(q, dtype=float)
+        flat = q.reshape(-1, q.shape[-1])
+        codes = branch_codes(chain, flat, self.joints, self.shoulder, self.elbow, self.wrist, self.planar_arm)
+        return codes.reshape(q.shape[:-1])
 
 
 @dataclass(frozen=True, eq=False)
