@@ -4,11 +4,13 @@ only complete files and no temporary one, and the next run resumes and finishes.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -92,4 +94,32 @@ def test_an_error_that_the_signal_caused_is_reported_as_the_signal(
 
     monkeypatch.setattr(cli, "_run", run)
     assert cli.main(["map", "task.yaml"]) == STATUS[signal.SIGTERM]
+    assert capsys.readouterr().err.splitlines() == ["baseplace: error: terminated"]
+
+
+def test_a_signal_while_the_schema_is_built_ends_the_command_after_the_imports(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A signal that lands while the command's imports build the task file's schema (an older
+    pydantic-core panics, with a page of output, when the signal's exception reaches it there) is
+    raised once the imports are done: the command ends as the signal, with one line."""
+    import os
+
+    import baseplace.cli as cli
+    from baseplace.cli import signals
+
+    finished: list[str] = []
+    real_deferred = signals.deferred
+
+    @contextlib.contextmanager
+    def deferred_with_a_signal() -> Iterator[None]:
+        with real_deferred():
+            os.kill(os.getpid(), signal.SIGTERM)  # delivered here, in the main thread
+            time.sleep(0.01)  # the handler has run by now: it must not have raised
+            yield
+            finished.append("imports")
+
+    monkeypatch.setattr(signals, "deferred", deferred_with_a_signal)
+    assert cli.main(["map", "task.yaml"]) == STATUS[signal.SIGTERM]
+    assert finished == ["imports"]
     assert capsys.readouterr().err.splitlines() == ["baseplace: error: terminated"]

@@ -329,12 +329,12 @@ def _run(raw: list[str], debug: bool) -> int:
         return _fail(str(exc))
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    from ..io.taskfile import TaskFileError
-    from ..study import InputError
-
-    try:
+    with signals.deferred():  # the imports build the task file's schema (see signals.deferred)
+        from ..io.taskfile import TaskFileError
+        from ..study import InputError
         from . import commands  # the numerical stack loads only for a real command
 
+    try:
         with warnings.catch_warnings():  # restores the caller's warning display afterwards
             warnings.showwarning = _warn
             return commands.run(args)

@@ -5,7 +5,9 @@ that every ``finally`` runs (temporary files removed, a Dask cluster closed) bef
 An exception raised inside a callback from compiled code (numba's cache loader calls back into
 Python) is swallowed by that code and printed as "Exception ignored". Such a swallowed signal is
 not lost: it is remembered here, kept off stderr, and raised again at the next progress step
-(:func:`check`) or when the command ends.
+(:func:`check`) or when the command ends. Code that a raised signal would break in ways that
+print more than a line (pydantic building the task file's schema in compiled code panics) runs
+under :func:`deferred`: a signal there is raised as soon as the block ends.
 """
 
 from __future__ import annotations
@@ -38,11 +40,29 @@ class Interrupted(KeyboardInterrupt):
 
 
 _received: list[int] = []  # the signals received while the handlers are installed
+_deferring: list[bool] = []  # non-empty inside deferred(): a signal is remembered, not raised
 
 
 def _handle(signum: int, frame: object) -> None:
     _received.append(signum)
-    raise Interrupted(signum)
+    if not _deferring:
+        raise Interrupted(signum)
+
+
+@contextmanager
+def deferred() -> Iterator[None]:
+    """Remember a signal that comes in the block and raise it when the block ends (main thread).
+
+    For code that a signal raised in the middle would break noisily: an older pydantic-core, its
+    schema half-built when the signal's exception reached it, panics with a page of Rust's output.
+    """
+    _deferring.append(True)
+    try:
+        yield
+    finally:
+        _deferring.pop()
+        if not _deferring:
+            check()
 
 
 def check() -> None:
