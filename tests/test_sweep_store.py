@@ -56,7 +56,10 @@ def test_a_stopped_sweep_resumes_where_it_stopped(tmp_path: Path) -> None:
     assert_same_maps(resumed, study.cost_maps(PROBLEM))
 
 
-def test_a_sweep_with_finished_steps_skips_them(tmp_path: Path) -> None:
+def test_a_sweep_with_finished_steps_skips_them(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # one step per pass over the threads (not READ_AHEAD_STEPS), so that the stop below lands in
+    # the second pass, after the first is on disk
+    monkeypatch.setattr(sys.modules["baseplace.study.cost_maps"], "READ_AHEAD_STEPS", 1)
     calls: list[str] = []
 
     def stop_in_the_second_step(done: int, total: int, note: str) -> None:
@@ -149,3 +152,19 @@ def test_a_grid_too_large_is_refused_with_its_expected_time(
     assert main(["map", str(task), "--max-grid", "1000"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "40,401 bases" in err[0] and "us per base measured here that is about" in err[0]
+
+
+def test_a_long_cycle_takes_fewer_steps_per_pass() -> None:
+    """A pass of the cost maps holds its results in memory (three arrays per move), so a cycle of
+    many moves is evaluated a step at a time, a short one several steps at a time."""
+    from baseplace.study.cost_maps import PASS_BYTES, _steps_per_pass
+    from baseplace.study.remote import READ_AHEAD_STEPS, sweep_chunk
+
+    a, b = [1.2, 0.8, 0.6], [1.4, -0.6, 1.2]
+    long_task = bp.Task(tuple(bp.Move(a, b) if m % 2 == 0 else bp.Move(b, a) for m in range(300)))
+    long_problem = bp.PlacementProblem(ARM, long_task, PROBLEM.space)
+    step = sweep_chunk(ARM, TASK)
+    assert _steps_per_pass(PROBLEM, step) == READ_AHEAD_STEPS
+    assert _steps_per_pass(long_problem, step) == 1
+    # what a pass of the long cycle holds: one step's arrays already pass the bound
+    assert step * 8 * ARM.n_joints * 3 * len(long_task.moves) > PASS_BYTES

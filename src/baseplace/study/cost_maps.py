@@ -15,7 +15,7 @@ from ..kernels.reasons import Reason
 from ..model.task import Criterion
 from ..search import SearchSpace
 from .problem import FloatArray, PlacementProblem, Progress, quiet
-from .remote import Remote, local_evaluator, sweep_chunk
+from .remote import READ_AHEAD_STEPS, Remote, local_evaluator, sweep_chunk
 from .store import ARRAYS, SweepStore
 
 
@@ -79,6 +79,19 @@ class CostMaps:
         return np.where(out < 0, int(Reason.NOT_FINITE), out).astype(np.int64)
 
 
+#: Bytes of results (the :class:`~baseplace.evaluation.Evaluation` arrays) one local pass of the
+#: cost maps may hold: a long cycle's per-move arrays limit its pass to fewer steps.
+PASS_BYTES = 64 * 2**20
+
+
+def _steps_per_pass(problem: PlacementProblem, step: int) -> int:
+    """Steps of :func:`~.remote.sweep_chunk` bases evaluated per configuration in one local pass:
+    :data:`~.remote.READ_AHEAD_STEPS` (a core waits for the other at the end of each pass), fewer
+    when a pass's results would pass :data:`PASS_BYTES` (three arrays per move and joint)."""
+    per_base = 8 * problem.robot.n_joints * (3 * len(problem.task.moves) + 8)
+    return int(np.clip(PASS_BYTES // (step * per_base), 1, READ_AHEAD_STEPS))
+
+
 def cost_maps(
     problem: PlacementProblem,
     criterion: Criterion | None = None,
@@ -95,7 +108,8 @@ def cost_maps(
         Gives the energy mode and joints of the maps (the problem's by default); the maps hold
         every criterion, :meth:`CostMaps.cost` picks one.
     progress : callable, optional
-        ``progress(done, total, note)`` after every step of :func:`~.remote.sweep_chunk` bases.
+        ``progress(done, total, note)`` after each configuration's pass over a few steps of
+        :func:`~.remote.sweep_chunk` bases (:func:`_steps_per_pass`).
     remote : Remote, optional
         A Dask cluster: the bases go there, ``remote.block`` of them per round trip; the maps
         are the same.
@@ -115,7 +129,7 @@ def cost_maps(
     tasks = [replace(problem.task, configuration=label) for label in labels]
     run = local_evaluator() if remote is None else remote.evaluator()
     step = sweep_chunk(problem.robot, tasks[0])
-    chunk = step if remote is None else remote.block(problem.robot, tasks[0])  # whole steps
+    chunk = _steps_per_pass(problem, step) * step if remote is None else remote.block(problem.robot, tasks[0])
     k, n = len(labels), space.size
     disk = None if store is None else SweepStore(store, problem, criterion, labels, step)
     arrays: dict[str, NDArray[Any]]

@@ -27,11 +27,12 @@ from .problem import FloatArray, InputError, PlacementProblem
 #: ``--dask local``: a cluster of worker processes on this machine, for this run only.
 LOCAL = "local"
 #: Evaluator chunks (:func:`~baseplace.evaluate.chunk_bases`) per step of a sweep in this process:
-#: one objective call of the exhaustive search, one progress step of the cost maps.
+#: one objective call of the exhaustive search, and the unit a stored sweep is resumed by.
 SWEEP_CHUNKS = 8
-#: Steps of an exhaustive search in this process evaluated in one pass over the threads: a pass
-#: ends when its last thread does, so fewer, longer passes leave a core idle less often. Only
-#: the costs are kept, so memory does not grow with it.
+#: Steps of an exhaustive search, or of the cost maps, in this process evaluated in one pass over
+#: the threads: a pass ends when its last thread does, so fewer, longer passes leave a core idle
+#: less often. The search keeps only the costs; the maps go into their arrays (or the store) at
+#: the end of each pass, so a stopped sweep loses at most this many steps.
 READ_AHEAD_STEPS = 4
 #: Dask tasks per worker thread in one round trip: keeps every worker busy while a round ends.
 TASKS_PER_THREAD = 2
