@@ -300,7 +300,8 @@ def test_broken_task_file_by_subprocess(tmp_path: Path, case: str) -> None:
     text, needle = BROKEN_CLI[case]
     path = tmp_path / f"{case.replace(' ', '_')}.yaml"
     path.write_text(text)
-    proc = cli("solve", str(path), "--budget", "20")
+    # --quiet: on a busy machine the reach check of "unreachable" passes 1 s and shows progress
+    proc = cli("solve", str(path), "--budget", "20", "--quiet")
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert "Traceback" not in proc.stderr
     lines = proc.stderr.strip().splitlines()
@@ -320,7 +321,7 @@ def test_space_too_large_for_the_grid_by_subprocess(tmp_path: Path) -> None:
     path.write_text(
         COARSE.replace('x: "-1:0.1:1"', 'x: "-1:0.0001:1"').replace('y: "-1:0.1:1"', 'y: "-1:0.0001:1"')
     )
-    proc = cli("solve", str(path), "--method", "grid")
+    proc = cli("solve", str(path), "--method", "grid", "--quiet")
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert "400,040,001 bases" in proc.stderr and proc.stderr.count("\n") == 1
 
@@ -335,9 +336,23 @@ def test_broken_task_file_in_process(capsys: pytest.CaptureFixture[str], tmp_pat
         ["compare", str(path)],
         ["map", str(path)],
     ):
-        status, out, err = run_main(capsys, *command)
+        status, out, err = run_main(capsys, *command, "--quiet")  # no progress of a slow check
         if broken == "unreachable" and command[0] == "evaluate":
             assert status == 0  # evaluating one base is fine: it reports the base as infeasible
             continue
         assert status == 2 and out == "", (command, err)
         assert needle in err and err.count("\n") == 1
+
+
+def test_help_loads_no_compiled_kernels() -> None:
+    """``baseplace --help`` builds the parser from the tables of names and defaults alone: numba,
+    scipy and the study layer (about half a second of imports) load only for a real command."""
+    code = (
+        "import sys\n"
+        "from baseplace.cli import main\n"
+        "assert main(['--help']) == 0\n"
+        "print(sorted(m for m in ('numba', 'scipy', 'baseplace.study', 'baseplace.kernels.distance') "
+        "if m in sys.modules))\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.strip().splitlines()[-1] == "[]"

@@ -10,7 +10,8 @@ from scipy.integrate import trapezoid
 
 from baseplace import Criterion, Move, Task, load_robot
 from baseplace.evaluate import evaluate
-from baseplace.kernels.criteria import energy_and_index, joint_criteria, piece_times
+from baseplace.kernels.costs import energy_and_index
+from baseplace.kernels.criteria import joint_criteria, piece_times
 from baseplace.kernels.quadrature import chebyshev_rule
 from baseplace.kernels.trajectories import (
     QUADRATURE_NODES,

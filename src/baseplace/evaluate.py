@@ -19,7 +19,8 @@ from .cell_check import CellCheck
 from .evaluation import Evaluation
 from .kernels.chain import Chain, FloatArray
 from .kernels.compiled import map_on_threads
-from .kernels.criteria import energy_and_index, over_the_move, pacs_t_cost, piece_times
+from .kernels.costs import energy_and_index, pacs_t_cost
+from .kernels.criteria import over_the_move, piece_times
 from .kernels.move import move_criteria_of_paths
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason

@@ -127,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     # the tables of names load here, not on import, so that the module imports in milliseconds
     from ..model.task import CRITERIA
     from ..search import DEFAULT_BUDGET, METHODS
-    from ..study import DEFAULT_MAX_GRID
+    from ..search.grid import DEFAULT_MAX_GRID
 
     pacs = METHODS["pacs"].parameters
     budget_help = (

@@ -2,7 +2,8 @@
 
 Definitions (docs/conventions.md): the signed work of joint i is ``E_i = int tau_i qd_i dt``; the energy of
 a set of joints is ``E_t = sum |E_i|`` and the energy-distribution index is ``index-ed = ||E||_2``;
-the absolute work ``int |tau_i qd_i| dt`` is what a drive that cannot regenerate spends.
+the absolute work ``int |tau_i qd_i| dt`` is what a drive that cannot regenerate spends. The
+costs made of these figures are in :mod:`baseplace.kernels.costs`.
 """
 
 from __future__ import annotations
@@ -66,14 +67,3 @@ def piece_times(breakpoints_s: ArrayLike, rule: ChebyshevRule) -> FloatArray:
     b = np.asarray(breakpoints_s, dtype=float)
     mid, half = 0.5 * (b[1:] + b[:-1]), 0.5 * (b[1:] - b[:-1])
     return np.asarray(mid[:, None] + half[:, None] * rule.nodes[None, :], dtype=np.float64)
-
-
-def energy_and_index(joint_energy_j: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """``E_t = sum_i E_i`` and ``index-ed = sqrt(sum_i E_i^2)`` over the last axis (energies >= 0)."""
-    e = np.asarray(joint_energy_j, dtype=float)
-    return e.sum(axis=-1), np.sqrt((e**2).sum(axis=-1))
-
-
-def pacs_t_cost(energy_j: ArrayLike, critic_torque_nm: ArrayLike, gamma: float) -> FloatArray:
-    """The PACS-T cost ``E_t * max|tau_critic| ** gamma``."""
-    return np.asarray(energy_j, dtype=float) * np.asarray(critic_torque_nm, dtype=float) ** gamma

@@ -22,10 +22,7 @@ import numba
 import numpy as np
 
 from .chain import FloatArray
-
-BOX = 0
-SPHERE = 1
-CYLINDER = 2
+from .shapes import BOX, CYLINDER, SPHERE
 
 _GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)  # interior points sit at this fraction of the bracket
 _TOLERANCE = 1e-8  # m: the search stops once the bracket is this short along the segment

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..kernels import bounds
-from ..kernels.distance import BOX, CYLINDER, SPHERE
+from ..kernels.shapes import BOX, CYLINDER, SPHERE
 
 #: Shape names, as the task file writes them, and their kernel codes (a mesh is a box to every
 #: kernel that only needs a bound: its bounding box, which holds it).

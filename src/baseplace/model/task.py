@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..kernels import bounds
-from ..kernels.criteria import pacs_t_cost
+from ..kernels.costs import pacs_t_cost
 from .cell import Cell
 
 PROFILES = ("cubic", "quintic", "trapezoidal")

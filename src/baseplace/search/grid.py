@@ -13,6 +13,9 @@ from .space import SWEEP_CHUNK, SearchSpace
 
 #: Largest grid the exhaustive search accepts by default.
 MAX_POINTS = 5_000_000
+#: Largest exhaustive search that the study layer and the command line run without asking
+#: (``--max-grid``); about a minute on 2 cores.
+DEFAULT_MAX_GRID = 500_000
 
 
 def run(

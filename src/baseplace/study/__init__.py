@@ -17,7 +17,8 @@ Each returns plain result objects; nothing here prints, draws or parses argument
 
 from __future__ import annotations
 
-from .checks import DEFAULT_MAX_GRID, REACH_SAMPLE, check_grid_size, check_reachable, sample_bases
+from ..search.grid import DEFAULT_MAX_GRID
+from .checks import REACH_SAMPLE, check_grid_size, check_reachable, sample_bases
 from .cost_maps import CostMaps, cost_maps
 from .cycle import Cycle, cycle
 from .figure_data import (

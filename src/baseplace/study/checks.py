@@ -10,10 +10,9 @@ from ..evaluation import Evaluation
 from ..kernels.reasons import Reason
 from ..model.task import Criterion
 from ..search import SearchSpace
+from ..search.grid import DEFAULT_MAX_GRID
 from .problem import FloatArray, InputError, PlacementProblem
 
-#: Largest exhaustive search run without asking (``--max-grid``); about a minute on 2 cores.
-DEFAULT_MAX_GRID = 500_000
 #: Bases sampled to check that some base of a large space reaches the whole task.
 REACH_SAMPLE = 2_000
 #: Bases of the first try of the reach check (each further try doubles it).

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from ..evaluate import configurations
 from ..model.task import Criterion
-from .checks import DEFAULT_MAX_GRID
+from ..search.grid import DEFAULT_MAX_GRID
 from .cost_maps import cost_maps
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote

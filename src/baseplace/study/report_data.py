@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from ..evaluation import Evaluation
 from ..model.task import Criterion
 from ..search import SearchSpace
-from .checks import DEFAULT_MAX_GRID
+from ..search.grid import DEFAULT_MAX_GRID
 from .cost_maps import CostMaps, cost_maps
 from .cycle import Cycle, cycle
 from .figure_data import plane_axes

@@ -14,9 +14,10 @@ from ..evaluate import make_objective
 from ..evaluation import Evaluation
 from ..model.task import Criterion
 from ..search import METHODS, ParameterError, SearchResult, SearchSpace, method
+from ..search.grid import DEFAULT_MAX_GRID
 from ..search.objective import sanitize_costs
 from ..search.result import build_result
-from .checks import DEFAULT_MAX_GRID, check_grid_size
+from .checks import check_grid_size
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote, local_grid_objective, sweep_chunk
 from .store import SweepStore

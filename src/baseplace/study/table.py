@@ -11,7 +11,7 @@ import numpy as np
 
 from ..evaluation import Evaluation
 from ..model.task import Criterion
-from .checks import DEFAULT_MAX_GRID
+from ..search.grid import DEFAULT_MAX_GRID
 from .cost_maps import CostMaps, cost_maps
 from .problem import FloatArray, PlacementProblem, Progress, quiet
 from .remote import Remote
