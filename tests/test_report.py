@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -280,8 +281,12 @@ def test_open_hands_the_page_to_the_web_browser(tmp_path: Path, monkeypatch: pyt
     assert opened == [(out / "report.html").resolve().as_uri()]
 
 
-def test_a_report_stopped_in_its_exhaustive_pass_resumes_to_the_same_report(tmp_path: Path) -> None:
+def test_a_report_stopped_in_its_exhaustive_pass_resumes_to_the_same_report(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     # 201 x 101 bases: the exhaustive pass takes two steps, the first one stored before the stop
+    # (one step per pass of the maps, not READ_AHEAD_STEPS, so that the stop is in the second)
+    monkeypatch.setattr(sys.modules["baseplace.study.cost_maps"], "READ_AHEAD_STEPS", 1)
     problem = bp.PlacementProblem(
         ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0}), human=[0, 0, 0]
     )
