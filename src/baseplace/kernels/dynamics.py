@@ -25,6 +25,16 @@ from .compiled import serial_and_parallel, spread
 
 _BLOCK = 256  # samples per parallel task: workspace is allocated once per block
 
+#: Workspace of :func:`rnea_block` (:func:`rnea_workspace`), per body: its rotation in its parent
+#: (row-major), its origin there, and the force and moment on it.
+RneaWorkspace = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+@numba.njit(cache=True, nogil=True)
+def rnea_workspace(n_bodies: int) -> RneaWorkspace:
+    """Workspace for :func:`rnea_block` on ``n_bodies`` loaded bodies, reused across calls."""
+    return np.empty((n_bodies, 9)), np.empty((n_bodies, 3)), np.empty((n_bodies, 3)), np.empty((n_bodies, 3))
+
 
 @numba.njit(cache=True, nogil=True)
 def rnea_block(
@@ -42,14 +52,12 @@ def rnea_block(
     inertia: FloatArray,
     accel0: FloatArray,
     tau: FloatArray,
+    workspace: RneaWorkspace,
 ) -> None:
     # bodies past the last massive one feel no force: their torques are zero and are not computed
     n = mass.shape[0]
-    # per-joint workspace, reused for every sample of the block
-    rot = np.empty((n, 9))  # rotation of body i in body i-1, row-major
-    pos = np.empty((n, 3))  # origin of body i in body i-1
-    force = np.empty((n, 3))
-    moment = np.empty((n, 3))
+    # per-joint workspace (rnea_workspace), reused for every sample of the block
+    rot, pos, force, moment = workspace
     for k in range(start, stop):
         wx = wy = wz = 0.0  # angular velocity of the parent body, in its frame
         ax_ = ay = az = 0.0  # angular acceleration of the parent
@@ -175,8 +183,23 @@ def _rnea_batch(
     for b in numba.prange(blocks):
         start = b * _BLOCK
         stop = min(start + _BLOCK, samples)
+        workspace = rnea_workspace(mass.shape[0])
         rnea_block(
-            q, qd, qdd, start, stop, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
+            q,
+            qd,
+            qdd,
+            start,
+            stop,
+            offset,
+            place_r,
+            place_p,
+            prismatic,
+            mass,
+            com,
+            inertia,
+            accel0,
+            tau,
+            workspace,
         )
     return tau
 

@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 
 from .chain import Chain, FloatArray
 from .compiled import serial_and_parallel, spread
-from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block
-from .quadrature import ChebyshevRule, RuleArrays, element_criteria
+from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block, rnea_workspace
+from .quadrature import ELEMENT_BLOCK, ChebyshevRule, RuleArrays, criteria_workspace, element_criteria
 from .trajectories import along_path, normalised_path
 
 
@@ -51,27 +51,47 @@ def _fused(
     n_batch, n = q_start.shape
     samples = s.shape[0]
     n_nodes = samples // n_pieces
-    for b in numba.prange(n_batch):
+    for block in numba.prange((n_batch + ELEMENT_BLOCK - 1) // ELEMENT_BLOCK):
+        # one element's samples and workspace, reused by the block's elements
         q = np.empty((samples, n))
         qd = np.empty((samples, n))
         qdd = np.empty((samples, n))
-        tau = np.zeros((samples, n))
-        for j in range(n):
-            delta = q_goal[b, j] - q_start[b, j]
-            for t in range(samples):
-                q[t, j], qd[t, j], qdd[t, j] = along_path(q_start[b, j], delta, s[t], ds[t], dds[t])
-        rnea_block(
-            q, qd, qdd, 0, samples, offset, place_r, place_p, prismatic, mass, com, inertia, accel0, tau
-        )
-        add_armature(tau, qdd, armature)
-        element_criteria(
-            tau.reshape(n_pieces, n_nodes, n),
-            qd.reshape(n_pieces, n_nodes, n),
-            rule,
-            signed[b],
-            absolute[b],
-            peak[b],
-        )
+        tau = np.empty((samples, n))
+        dynamics = rnea_workspace(mass.shape[0])
+        criteria = criteria_workspace(rule)
+        for b in range(block * ELEMENT_BLOCK, min((block + 1) * ELEMENT_BLOCK, n_batch)):
+            for j in range(n):
+                delta = q_goal[b, j] - q_start[b, j]
+                for t in range(samples):
+                    q[t, j], qd[t, j], qdd[t, j] = along_path(q_start[b, j], delta, s[t], ds[t], dds[t])
+            tau[:] = 0.0  # the joints past the last loaded body are not computed
+            rnea_block(
+                q,
+                qd,
+                qdd,
+                0,
+                samples,
+                offset,
+                place_r,
+                place_p,
+                prismatic,
+                mass,
+                com,
+                inertia,
+                accel0,
+                tau,
+                dynamics,
+            )
+            add_armature(tau, qdd, armature)
+            element_criteria(
+                tau.reshape(n_pieces, n_nodes, n),
+                qd.reshape(n_pieces, n_nodes, n),
+                rule,
+                signed[b],
+                absolute[b],
+                peak[b],
+                criteria,
+            )
 
 
 _fused_serial, _fused_parallel = serial_and_parallel(_fused, cache=True, nogil=True, error_model="numpy")

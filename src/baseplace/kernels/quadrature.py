@@ -25,6 +25,9 @@ FINE_POINTS = 129  # uniform points per piece where peaks and sign changes are l
 #: Rows below which the compiled kernels run on one thread: waking threads costs more than it saves.
 PARALLEL_ROWS = 4096
 NEWTON_STEPS = 3  # polishing steps of each sign change of |f|
+#: Batch elements per parallel task of a kernel: they share one workspace, so that the kernels
+#: allocate nothing per element (the allocations cost about 5% of an exhaustive sweep).
+ELEMENT_BLOCK = 32
 
 
 #: A rule's arrays as the compiled kernels take them (see :attr:`ChebyshevRule.arrays`).
@@ -119,26 +122,24 @@ def chebyshev_value(coefficients: FloatArray, x: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _derivative(coefficients: FloatArray) -> FloatArray:
-    """Chebyshev coefficients of the derivative, (K,) -> (K,)."""
+def _derivative(coefficients: FloatArray, out: FloatArray) -> None:
+    """Chebyshev coefficients of the derivative, (K,) -> ``out`` (K,)."""
     k = coefficients.shape[0]
-    out = np.zeros(k)
+    out[:] = 0.0
     for m in range(k - 2, -1, -1):
         nxt = out[m + 2] if m + 2 < k else 0.0
         out[m] = nxt + 2.0 * (m + 1) * coefficients[m + 1]
     out[0] *= 0.5
-    return out
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _times(values: FloatArray, matrix: FloatArray) -> FloatArray:
-    """``values @ matrix`` for one row (K,) and a matrix (K, M), summed in k order."""
-    out = np.zeros(matrix.shape[1])
+def _times(values: FloatArray, matrix: FloatArray, out: FloatArray) -> None:
+    """``out = values @ matrix`` for one row (K,) and a matrix (K, M), summed in k order."""
+    out[:] = 0.0
     for k in range(matrix.shape[0]):
         v = values[k]
         for m in range(matrix.shape[1]):
             out[m] += v * matrix[k, m]
-    return out
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -186,12 +187,13 @@ def _abs_integral(
     fine_x: FloatArray,
     to_coefficients: FloatArray,
     integrate: FloatArray,
+    coefficients: FloatArray,
+    slope: FloatArray,
+    antiderivative: FloatArray,
 ) -> float:
     """Integral over [-1, 1] of |f| for one row: |integral| where f keeps its sign, else the
-    antiderivative summed between the sign changes found on ``sign_fine`` (F,)."""
-    coefficients = np.zeros(0)
-    slope = np.zeros(0)
-    antiderivative = np.zeros(0)
+    antiderivative summed between the sign changes found on ``sign_fine`` (F,). The last three
+    are workspace: the series of f (K,), of its slope (K,) and of its antiderivative (K + 1,)."""
     out = 0.0
     previous = 0.0  # the antiderivative vanishes at -1
     found = False
@@ -199,9 +201,9 @@ def _abs_integral(
         if np.signbit(sign_fine[c]) == np.signbit(sign_fine[c + 1]):
             continue
         if not found:
-            coefficients = _times(values, to_coefficients)
-            slope = _derivative(coefficients)
-            antiderivative = _times(coefficients, integrate)
+            _times(values, to_coefficients, coefficients)
+            _derivative(coefficients, slope)
+            _times(coefficients, integrate, antiderivative)
             found = True
         at_root = chebyshev_value(antiderivative, _root(coefficients, slope, fine_x[c], fine_x[c + 1]))
         out += abs(at_root - previous)
@@ -209,6 +211,28 @@ def _abs_integral(
     if not found:
         return abs(total)
     return out + abs(total - previous)
+
+
+#: Workspace of :func:`element_criteria`, made once for many elements (:func:`criteria_workspace`):
+#: a row's node values and power (K,), its fine grid (F,), and the series of its power, their
+#: slope (K,) and antiderivative (K + 1,).
+CriteriaWorkspace = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+@numba.njit(cache=True, nogil=True)
+def criteria_workspace(rule: RuleArrays) -> CriteriaWorkspace:
+    """Workspace for :func:`element_criteria` with ``rule``: allocated once and reused for every
+    element, since a batch element's rows are only a few dozen floats each."""
+    weights, to_fine, _, to_coefficients, integrate = rule
+    k = weights.shape[0]
+    return (
+        np.empty(k),
+        np.empty(k),
+        np.empty(to_fine.shape[1]),
+        np.empty(to_coefficients.shape[1]),
+        np.empty(k),
+        np.empty(integrate.shape[1]),
+    )
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -219,15 +243,16 @@ def element_criteria(
     signed: FloatArray,
     absolute: FloatArray,
     peak: FloatArray,
+    workspace: CriteriaWorkspace,
 ) -> None:
     """For one batch element's node values ``tau[p, :, j]`` and rates ``qd`` (P, K, n): per piece
     and joint (P, n) the integrals of the power ``tau qd`` and of its absolute value, and the peak
     |tau|, over [-1, 1]. A joint whose torque is zero at every node (massless) has neither peak
-    nor absolute work; a rate that keeps its sign (rest to rest) is assumed."""
+    nor absolute work; a rate that keeps its sign (rest to rest) is assumed. ``workspace`` from
+    :func:`criteria_workspace` of the same rule."""
     weights, to_fine, fine_x, to_coefficients, integrate = rule
+    row, power, fine, coefficients, slope, antiderivative = workspace
     n_pieces, n_nodes, n_joints = tau.shape
-    row = np.empty(n_nodes)
-    power = np.empty(n_nodes)
     for p in range(n_pieces):
         for j in range(n_joints):
             total = 0.0
@@ -242,9 +267,11 @@ def element_criteria(
                 absolute[p, j] = 0.0
                 peak[p, j] = 0.0
                 continue
-            fine = _times(row, to_fine)
+            _times(row, to_fine, fine)
             peak[p, j] = _peak(row, fine)
-            absolute[p, j] = _abs_integral(power, fine, total, fine_x, to_coefficients, integrate)
+            absolute[p, j] = _abs_integral(
+                power, fine, total, fine_x, to_coefficients, integrate, coefficients, slope, antiderivative
+            )
 
 
 def _move_criteria(
@@ -255,9 +282,13 @@ def _move_criteria(
     absolute: FloatArray,
     peak: FloatArray,
 ) -> None:
-    """:func:`element_criteria` of every batch element of (B, P, K, n) node values."""
-    for b in numba.prange(tau.shape[0]):
-        element_criteria(tau[b], qd[b], rule, signed[b], absolute[b], peak[b])
+    """:func:`element_criteria` of every batch element of (B, P, K, n) node values, in blocks of
+    :data:`ELEMENT_BLOCK` that share a workspace."""
+    n_batch = tau.shape[0]
+    for block in numba.prange((n_batch + ELEMENT_BLOCK - 1) // ELEMENT_BLOCK):
+        workspace = criteria_workspace(rule)
+        for b in range(block * ELEMENT_BLOCK, min((block + 1) * ELEMENT_BLOCK, n_batch)):
+            element_criteria(tau[b], qd[b], rule, signed[b], absolute[b], peak[b], workspace)
 
 
 _move_criteria_serial, _move_criteria_parallel = serial_and_parallel(
