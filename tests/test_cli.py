@@ -356,3 +356,18 @@ def test_help_loads_no_compiled_kernels() -> None:
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert run.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_robots_loads_neither_the_task_file_schema_nor_the_study_layer() -> None:
+    """``baseplace robots`` needs the robot models alone: each command loads its own module, so
+    the task file's pydantic schema and the study layer (a third of its start-up) stay out."""
+    code = (
+        "import sys\n"
+        "from baseplace.cli import main\n"
+        "assert main(['robots', '--json']) == 0\n"
+        "print(sorted(m for m in ('pydantic', 'baseplace.io.taskfile', 'baseplace.study', "
+        "'baseplace.search.auto') if m in sys.modules))\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.strip().splitlines()[-1] == "[]"
+    assert '"ur5e"' in run.stdout  # and it listed the robots

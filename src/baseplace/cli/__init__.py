@@ -17,6 +17,7 @@ import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
+from ..errors import FieldError
 from . import signals
 from .text import printable
 
@@ -329,16 +330,13 @@ def _run(raw: list[str], debug: bool) -> int:
         return _fail(str(exc))
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    with signals.deferred():  # the imports build the task file's schema (see signals.deferred)
-        from ..io.taskfile import TaskFileError
-        from ..study import InputError
-        from . import commands  # the numerical stack loads only for a real command
+    from . import commands  # each command loads the layers it needs (commands.run)
 
     try:
         with warnings.catch_warnings():  # restores the caller's warning display afterwards
             warnings.showwarning = _warn
             return commands.run(args)
-    except (TaskFileError, InputError, UsageError) as exc:
+    except (FieldError, UsageError) as exc:  # a task file's, a study's (--out, ...)
         signals.check()
         if debug:
             raise

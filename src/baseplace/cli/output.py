@@ -1,15 +1,23 @@
-"""A textual progress indicator on stderr; atomic file writing is re-exported from the io layer."""
+"""What a command prints: its document or text on stdout, a progress indicator on stderr (files are
+written by :mod:`baseplace.io.files`)."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
-from typing import TextIO
+from typing import Any, TextIO
 
-from ..io.files import atomic_save_npz, atomic_write_bytes, atomic_write_text
+from .. import reports
 from . import signals
+from .text import printable
 
-__all__ = ["Progress", "atomic_save_npz", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["Progress", "emit"]
+
+
+def emit(args: argparse.Namespace, document: dict[str, Any], text: str) -> None:
+    """The JSON document (``--json``) or the text on stdout."""
+    print(reports.dumps(document) if args.json else printable(text))
 
 
 class Progress:

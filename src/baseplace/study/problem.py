@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import FieldError
 from ..evaluate import evaluate
 from ..evaluation import Evaluation
 from ..model.robot import RobotModel
@@ -62,21 +63,9 @@ def beneath_targets(task: Task, space: SearchSpace, human: ArrayLike) -> FloatAr
     return bases
 
 
-class InputError(ValueError):
-    """A problem that cannot be solved as posed, found while running: ``source: field: message``.
-
-    Attributes
-    ----------
-    file : str
-        Where the problem came from (a task file's path; may be empty).
-    where : str
-        The field at fault, e.g. ``"search"``.
-    message : str
-    """
-
-    def __init__(self, file: str, where: str, message: str):
-        self.file, self.where, self.message = file, where, message
-        super().__init__(": ".join(p for p in (file, where, message) if p))
+class InputError(FieldError):
+    """A problem that cannot be solved as posed, found while running: ``source: field: message``
+    (``file`` may be empty; ``where`` is the field at fault, e.g. ``"search"``)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -4,28 +4,35 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 from collections.abc import Callable
 
-from .compare import cmd_compare, cmd_demo
-from .cost_map import cmd_map
-from .evaluate_solve import cmd_evaluate, cmd_solve
-from .front import cmd_pareto
-from .report import cmd_report
-from .robots import cmd_export_urdf, cmd_robots
-from .shared import check_out
+from .. import signals
+
+#: command -> (module of this package, function): a command loads its own module only, so that
+#: ``baseplace robots`` does not build the task file's schema or load the study layer
+HANDLERS: dict[str, tuple[str, str]] = {
+    "evaluate": ("evaluate_solve", "cmd_evaluate"),
+    "solve": ("evaluate_solve", "cmd_solve"),
+    "compare": ("compare", "cmd_compare"),
+    "map": ("cost_map", "cmd_map"),
+    "pareto": ("front", "cmd_pareto"),
+    "report": ("report", "cmd_report"),
+    "robots": ("robots", "cmd_robots"),
+    "export-urdf": ("robots", "cmd_export_urdf"),
+    "demo": ("compare", "cmd_demo"),
+}
 
 
 def run(args: argparse.Namespace) -> int:
-    handler: Callable[[argparse.Namespace], int] = {
-        "evaluate": cmd_evaluate,
-        "solve": cmd_solve,
-        "compare": cmd_compare,
-        "map": cmd_map,
-        "pareto": cmd_pareto,
-        "report": cmd_report,
-        "robots": cmd_robots,
-        "export-urdf": cmd_export_urdf,
-        "demo": cmd_demo,
-    }[args.command]
-    check_out(getattr(args, "out", None))
+    module, function = HANDLERS[args.command]
+    with signals.deferred():  # the imports may build the task file's schema (see signals.deferred)
+        handler: Callable[[argparse.Namespace], int] = getattr(
+            importlib.import_module(f"{__name__}.{module}"), function
+        )
+    out = getattr(args, "out", None)
+    if out is not None:
+        from .shared import check_out  # loaded with every command that has --out
+
+        check_out(out)
     return handler(args)

@@ -9,13 +9,13 @@ from pathlib import Path
 from typing import Any
 
 from ... import reports, study
+from ...io.files import atomic_write_text
 from ...io.taskfile import TaskFile, TaskFileError, parse_task_text
-from ..output import Progress, atomic_write_text
+from ..output import Progress, emit
 from .figures import compare_figures
 from .report import report_and_print
 from .shared import (
     check_reachable,
-    emit,
     files_text,
     load,
     make_progress,

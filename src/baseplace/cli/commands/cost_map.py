@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 
 from ... import reports, study
+from ...io.files import atomic_save_npz
 from ...model.task import Criterion
-from ..output import atomic_save_npz
+from ..output import emit
 from .figures import surface_figure
 from .shared import (
     check_reachable,
     criterion_from_args,
-    emit,
     files_text,
     load,
     make_progress,

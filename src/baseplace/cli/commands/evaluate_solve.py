@@ -11,11 +11,11 @@ import numpy as np
 from ... import reports, study
 from ...evaluation import Evaluation
 from ...search import METHODS
+from ..output import emit
 from .figures import solve_figures
 from .shared import (
     check_reachable,
     criterion_from_args,
-    emit,
     files_text,
     load,
     make_progress,

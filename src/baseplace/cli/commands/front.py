@@ -11,10 +11,10 @@ import numpy as np
 from ... import reports, study
 from ...io.taskfile import TaskFile
 from ...model.task import Criterion
+from ..output import emit
 from .shared import (
     check_reachable,
     criterion_from_args,
-    emit,
     files_text,
     load,
     make_progress,

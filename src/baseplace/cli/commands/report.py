@@ -9,10 +9,10 @@ from pathlib import Path
 
 from ... import reports, study
 from ...io.taskfile import TaskFile
+from ..output import emit
 from .shared import (
     check_reachable,
     criterion_from_args,
-    emit,
     files_text,
     load,
     make_progress,

@@ -7,9 +7,7 @@ import sys
 
 from ... import reports
 from ...model.registry import BUILTIN_ROBOTS, load_robot
-from ...study import InputError
-from ..output import atomic_write_text
-from .shared import emit
+from ..output import emit
 
 
 def cmd_robots(args: argparse.Namespace) -> int:
@@ -34,6 +32,9 @@ def cmd_robots(args: argparse.Namespace) -> int:
 
 
 def cmd_export_urdf(args: argparse.Namespace) -> int:
+    from ...io.files import atomic_write_text  # `robots` goes without the study layer they load
+    from ...study import InputError
+
     if args.name not in BUILTIN_ROBOTS:
         raise InputError(
             "export-urdf",

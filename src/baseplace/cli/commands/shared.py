@@ -11,16 +11,11 @@ from pathlib import Path
 from typing import Any
 
 from ... import reports, study
+from ...io.files import atomic_write_text
 from ...io.taskfile import TaskFile, load_task_file
 from ...model.task import Criterion
 from ...study import InputError, PlacementProblem
-from ..output import Progress, atomic_write_text
-from ..text import printable
-
-
-def emit(args: argparse.Namespace, document: dict[str, Any], text: str) -> None:
-    """The JSON document or the text on stdout."""
-    print(reports.dumps(document) if args.json else printable(text))
+from ..output import Progress
 
 
 def make_progress(args: argparse.Namespace, label: str) -> Progress:

@@ -4,22 +4,12 @@ from __future__ import annotations
 
 from typing import Any
 
+from ...errors import FieldError
 
-class TaskFileError(ValueError):
-    """A task file that cannot be used; ``str()`` is ``"<file>: <field>: <message>"``.
 
-    Attributes
-    ----------
-    file : str
-        The file's name as the user gave it (or ``"<text>"``).
-    where : str
-        The field, e.g. ``moves[0].goal`` (empty when the whole file is at fault).
-    message : str
-    """
-
-    def __init__(self, file: str, where: str, message: str):
-        self.file, self.where, self.message = file, where, message
-        super().__init__(": ".join(p for p in (file, where, message) if p))
+class TaskFileError(FieldError):
+    """A task file that cannot be used; ``str()`` is ``"<file>: <field>: <message>"``, ``file``
+    the file's name as the user gave it (or ``"<text>"``)."""
 
 
 def describe_value(value: Any) -> str:
