@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -132,6 +134,24 @@ def test_objective_is_the_evaluators_cost() -> None:
     np.testing.assert_array_equal(
         objective(bases), evaluate(arm, EXAMPLE3, bases, Criterion("pacs-t", gamma=1.0)).cost
     )
+
+
+@pytest.mark.parametrize("example", ["ur5e_palletizing.yaml", "ur10e_machine_tending.yaml"])
+def test_objective_is_the_evaluators_cost_in_a_cell_with_yaws(example: str) -> None:
+    """The searches' cost-only pass keeps the evaluator's cell checks, yaw symmetry and
+    configuration choice: every cost equal, on bases feasible, stopped by the cell and out of
+    reach."""
+    from baseplace.io.taskfile import load_task_file
+
+    problem = load_task_file(Path(__file__).resolve().parents[1] / "examples" / example).problem
+    rng = np.random.default_rng(3)
+    bases = problem.space.bases(rng.integers(0, problem.space.shape, (400, problem.space.dims)))
+    objective = make_objective(problem.robot, problem.task, problem.criterion)
+    full = evaluate(problem.robot, problem.task, bases, problem.criterion)
+    reasons = set(full.reason.tolist())
+    cell = {int(Reason.COLLISION), int(Reason.FOOTPRINT)}
+    assert int(Reason.FEASIBLE) in reasons and reasons & cell and len(reasons) >= 3
+    np.testing.assert_array_equal(objective(bases), full.cost)
 
 
 def test_a_cycle_sums_its_moves() -> None:

@@ -153,11 +153,25 @@ class _Setup:
         return configurations(self.robot, self.task)
 
     @cached_property
+    def durations_s(self) -> FloatArray:
+        """Each move's duration (M,) [s]."""
+        return np.array([m.duration_s for m in self.task.moves])
+
+    @cached_property
+    def piece_times(self) -> dict[float, tuple[FloatArray, FloatArray]]:
+        """Per move duration [s], the sample times of each piece of its profile (P, K) [s] and the
+        pieces' durations (P,) [s]."""
+        out: dict[float, tuple[FloatArray, FloatArray]] = {}
+        for duration_s, _ in self.move_groups:
+            cuts = breakpoints(self.task.profile) * duration_s
+            out[duration_s] = (piece_times(cuts, self.rule), np.diff(cuts))
+        return out
+
+    @cached_property
     def cell_check(self) -> CellCheck | None:
         if self.task.cell is None:
             return None
-        durations = np.array([m.duration_s for m in self.task.moves])
-        return CellCheck(self.robot, self.task.cell, self.task.profile, durations)
+        return CellCheck(self.robot, self.task.cell, self.task.profile, self.durations_s)
 
     @property
     def geometry_names(self) -> tuple[str, ...]:
@@ -200,7 +214,7 @@ class _Setup:
         """The cost alone (N,) of bases (N, 3 | 4), as in :meth:`evaluate`: what a search asks for,
         without the other arrays of every base."""
         _, chunks = self._chunks(bases, chunk_size)
-        return np.concatenate(map_on_threads(lambda chunk: self.chunk(chunk)["cost"], chunks))
+        return np.concatenate(map_on_threads(lambda chunk: self.chunk(chunk, cost_only=True)["cost"], chunks))
 
     def evaluate(self, bases: ArrayLike, chunk_size: int | None = None) -> Evaluation:
         """:func:`evaluate` of bases (N, 3 | 4), chunk by chunk."""
@@ -217,8 +231,9 @@ class _Setup:
             **fields,
         )
 
-    def chunk(self, bases: FloatArray) -> dict[str, np.ndarray]:
-        """Every :class:`Evaluation` array for one chunk of bases (N, d)."""
+    def chunk(self, bases: FloatArray, cost_only: bool = False) -> dict[str, np.ndarray]:
+        """Every :class:`Evaluation` array for one chunk of bases (N, d), or (``cost_only``, what
+        a search asks for) the cost alone: the same costs, without assembling the rest."""
         robot, task = self.robot, self.task
         n_bases = len(bases)
         q_ends, reason, range_joint = self._ik(bases)  # (N, 2M, k, n), (N, k), (N, k)
@@ -233,8 +248,7 @@ class _Setup:
         q_goal = q_start + delta
 
         rate_factor = peak_rate_factor(task.profile)
-        durations = np.array([m.duration_s for m in task.moves])
-        peak_rate = largest(np.abs(delta) * rate_factor / durations[None, :, None, None], axis=1)
+        peak_rate = largest(np.abs(delta) * rate_factor / self.durations_s[None, :, None, None], axis=1)
 
         # the dynamics of a base that differs from an earlier one of the chunk by its yaw alone
         # are that one's (exact symmetry): computed once, shared
@@ -268,6 +282,8 @@ class _Setup:
         contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
         choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
         rows = np.arange(n_bases)
+        if cost_only:
+            return {"cost": np.where(any_ok, masked[rows, choice], np.inf)}
 
         base_reason = reason[rows, choice]
         limit_ratio = np.where(
@@ -390,8 +406,7 @@ class _Setup:
         absolute = np.empty((n_bases, n_moves, k, n))
         peak = np.empty((n_bases, n_moves, k, n))
         for (duration_s, _), moves in self.move_groups.items():
-            cuts = breakpoints(task.profile) * duration_s
-            times = piece_times(cuts, rule)  # (P, K)
+            times, piece_durations_s = self.piece_times[duration_s]  # (P, K), (P,)
             g = len(moves)
             pieces = move_criteria_of_paths(
                 self.move_chains[moves[0]],
@@ -402,7 +417,7 @@ class _Setup:
                 times,
                 rule,
             )  # (N g, k, P, n) each
-            crit = over_the_move(*pieces, np.diff(cuts))
+            crit = over_the_move(*pieces, piece_durations_s)
             signed[:, moves] = crit.signed_work_j.reshape(n_bases, g, k, n)
             absolute[:, moves] = crit.absolute_work_j.reshape(n_bases, g, k, n)
             peak[:, moves] = crit.peak_torque_nm.reshape(n_bases, g, k, n)

@@ -234,11 +234,16 @@ class RobotModel:
             previous = full
         q, reason = self.ik.solve(self.chain, target, previous)
         q, within = fit_position_limits(q, self.position_limits, self.revolute)
-        reason = np.where((reason == Reason.FEASIBLE) & ~within, Reason.POSITION_LIMIT, reason)
-        reason = np.where(finite[..., None], reason, Reason.NOT_FINITE)
+        # the codes as plain ints: numpy compares an array with an IntEnum member several times
+        # slower than with an int, which a search's batch of a few bases notices
+        feasible, not_finite = int(Reason.FEASIBLE), int(Reason.NOT_FINITE)
+        reason = np.where((reason == feasible) & ~within, int(Reason.POSITION_LIMIT), reason)
+        reason = np.where(finite[..., None], reason, not_finite)
         # no joint values to show for these (np.isin costs more than the comparisons here)
         no_solution = (
-            (reason == Reason.UNREACHABLE) | (reason == Reason.NO_IK_SOLUTION) | (reason == Reason.NOT_FINITE)
+            (reason == int(Reason.UNREACHABLE))
+            | (reason == int(Reason.NO_IK_SOLUTION))
+            | (reason == not_finite)
         )
         q = np.where(no_solution[..., None], np.nan, q)
         if configuration is not None:
