@@ -76,6 +76,8 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_urdf.py
+	$(BIN)/python benchmarks/bench_cell.py
+	$(BIN)/python benchmarks/bench_mesh.py
 	$(BIN)/python benchmarks/bench_report.py
 
 clean:
