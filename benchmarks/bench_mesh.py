@@ -31,7 +31,7 @@ CHECK_EXACT_BELOW_M = 0.05
 
 
 @numba.njit
-def _tree_distances(p0, p1, vertices, triangles, tree, exact_below):  # type: ignore[no-untyped-def]
+def _tree_distances(p0, p1, vertices, triangles, tree, exact_below):
     out = np.empty(p0.shape[0])
     for i in range(p0.shape[0]):
         out[i] = segment_mesh_distance(p0[i], p1[i], vertices, triangles, tree, 0, np.inf, exact_below)
@@ -114,10 +114,10 @@ def main() -> None:
         capsules = coal_capsules(starts, ends)
 
         def tree_exact(a: np.ndarray = starts, b: np.ndarray = ends) -> np.ndarray:
-            return _tree_distances(a, b, vertices, ordered, tree, np.inf)  # type: ignore[no-any-return]
+            return _tree_distances(a, b, vertices, ordered, tree, np.inf)
 
         def tree_check(a: np.ndarray = starts, b: np.ndarray = ends) -> np.ndarray:
-            return _tree_distances(a, b, vertices, ordered, tree, CHECK_EXACT_BELOW_M)  # type: ignore[no-any-return]
+            return _tree_distances(a, b, vertices, ordered, tree, CHECK_EXACT_BELOW_M)
 
         tree_exact(starts[:1], ends[:1])  # compiled
         times = [median_us(fn, args.repeats) for fn in (tree_exact, tree_check)]
