@@ -67,8 +67,10 @@ test: lint browser node
 	$(BIN)/python -m pytest -q
 	$(MAKE) test-min
 
+# the oldest numba keeps its compiled kernels apart: numba keeps one cache per source file and
+# version, so the two venvs would otherwise compile everything again after each other's run
 test-min: $(MIN_STAMP)
-	$(MIN_VENV)/bin/python -m pytest -q -p no:cacheprovider
+	NUMBA_CACHE_DIR=$(MIN_VENV)/numba-cache $(MIN_VENV)/bin/python -m pytest -q -p no:cacheprovider
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_dynamics.py
