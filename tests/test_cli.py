@@ -3,6 +3,7 @@ and in-process ``main(argv)`` calls for the rest (faster: no interpreter start-u
 
 from __future__ import annotations
 
+import ast
 import json
 import subprocess
 import sys
@@ -344,30 +345,31 @@ def test_broken_task_file_in_process(capsys: pytest.CaptureFixture[str], tmp_pat
         assert needle in err and err.count("\n") == 1
 
 
-def test_help_loads_no_compiled_kernels() -> None:
-    """``baseplace --help`` builds the parser from the tables of names and defaults alone: numba,
-    scipy and the study layer (about half a second of imports) load only for a real command."""
+def loaded_by(argv: list[str], modules: tuple[str, ...]) -> tuple[list[str], str]:
+    """Which of ``modules`` a fresh interpreter has imported after ``baseplace ARGV``, and what
+    the command printed."""
     code = (
         "import sys\n"
         "from baseplace.cli import main\n"
-        "assert main(['--help']) == 0\n"
-        "print(sorted(m for m in ('numba', 'scipy', 'baseplace.study', 'baseplace.kernels.distance') "
-        "if m in sys.modules))\n"
+        f"assert main({argv!r}) == 0\n"
+        f"print(sorted(m for m in {modules!r} if m in sys.modules))\n"
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert run.stdout.strip().splitlines()[-1] == "[]"
+    *printed, loaded = run.stdout.strip().splitlines()
+    return ast.literal_eval(loaded), "\n".join(printed)
+
+
+def test_help_loads_no_compiled_kernels() -> None:
+    """``baseplace --help`` builds the parser from the tables of names and defaults alone: numba,
+    scipy and the study layer (about half a second of imports) load only for a real command."""
+    modules = ("numba", "scipy", "baseplace.study", "baseplace.kernels.distance")
+    assert loaded_by(["--help"], modules)[0] == []
 
 
 def test_robots_loads_neither_the_task_file_schema_nor_the_study_layer() -> None:
     """``baseplace robots`` needs the robot models alone: each command loads its own module, so
     the task file's pydantic schema and the study layer (a third of its start-up) stay out."""
-    code = (
-        "import sys\n"
-        "from baseplace.cli import main\n"
-        "assert main(['robots', '--json']) == 0\n"
-        "print(sorted(m for m in ('pydantic', 'baseplace.io.taskfile', 'baseplace.study', "
-        "'baseplace.search.auto') if m in sys.modules))\n"
-    )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert run.stdout.strip().splitlines()[-1] == "[]"
-    assert '"ur5e"' in run.stdout  # and it listed the robots
+    modules = ("pydantic", "baseplace.io.taskfile", "baseplace.study", "baseplace.search.auto")
+    loaded, printed = loaded_by(["robots", "--json"], modules)
+    assert loaded == []
+    assert '"ur5e"' in printed  # and it listed the robots
