@@ -158,7 +158,7 @@ class _Setup:
         return np.array([m.duration_s for m in self.task.moves])
 
     @cached_property
-    def piece_times(self) -> dict[float, tuple[FloatArray, FloatArray]]:
+    def pieces_by_duration(self) -> dict[float, tuple[FloatArray, FloatArray]]:
         """Per move duration [s], the sample times of each piece of its profile (P, K) [s] and the
         pieces' durations (P,) [s]."""
         out: dict[float, tuple[FloatArray, FloatArray]] = {}
@@ -406,7 +406,7 @@ class _Setup:
         absolute = np.empty((n_bases, n_moves, k, n))
         peak = np.empty((n_bases, n_moves, k, n))
         for (duration_s, _), moves in self.move_groups.items():
-            times, piece_durations_s = self.piece_times[duration_s]  # (P, K), (P,)
+            times, piece_durations_s = self.pieces_by_duration[duration_s]  # (P, K), (P,)
             g = len(moves)
             pieces = move_criteria_of_paths(
                 self.move_chains[moves[0]],
