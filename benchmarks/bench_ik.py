@@ -15,7 +15,8 @@ Then the numeric IK of the arms of ``example-robot-data`` that have no closed fo
 poses each (FK of random joints inside the limits, so every pose is reachable), solved on every
 configuration in one batched call; it prints the time per pose (the best of ``--repeat``, so the
 seed tables' one-off build, about 0.1 s per set of limits, is left out) and the share of poses
-with at least one solution. ``tests/test_ik_suite.py`` checks those solutions
+with at least one solution, and the configurations found over all poses (``found``: how
+complete the search is). ``tests/test_ik_suite.py`` checks those solutions
 against Pinocchio. Prints only; asserts nothing. Run ``python benchmarks/bench_ik.py``.
 """
 
@@ -59,7 +60,7 @@ def _ros_ur5() -> Path:
 def numeric(poses: int, repeat: int) -> None:
     """Time per pose and solved share of the numeric IK on :data:`NUMERIC_ARMS`."""
     print(f"\nnumeric IK, {poses} reachable poses each, every configuration")
-    print(f"{'arm':<18}{'configurations':>15}{'ms/pose':>10}{'solved':>9}")
+    print(f"{'arm':<18}{'configurations':>15}{'ms/pose':>10}{'solved':>9}{'found':>8}")
     for name, (relative, tip) in NUMERIC_ARMS.items():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RobotFileWarning)
@@ -69,14 +70,15 @@ def numeric(poses: int, repeat: int) -> None:
         q = rng.uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), (poses, robot.n_joints))
         targets = robot.forward_kinematics(q).tool
         robot.inverse_kinematics(targets[:4])  # compiles, loads caches
-        best, solved = np.inf, 0.0
+        best, solved, found = np.inf, 0.0, 0
         for _ in range(repeat):
             start = time.perf_counter()
             result = robot.inverse_kinematics(targets)
             best = min(best, time.perf_counter() - start)
             solved = float(result.feasible.any(axis=-1).mean())
+            found = int(result.feasible.sum())
         labels = len(robot.ik.labels)
-        print(f"{name:<18}{labels:>15}{best / poses * 1e3:>10.3f}{solved:>9.3f}")
+        print(f"{name:<18}{labels:>15}{best / poses * 1e3:>10.3f}{solved:>9.3f}{found:>8}")
 
 
 def _recognised(chain: Chain) -> IKSolver:

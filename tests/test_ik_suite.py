@@ -193,12 +193,14 @@ def test_a_held_joint_and_the_bounds_do_not_stall_the_numeric_solver() -> None:
 
 
 def test_a_redundant_arm_without_held_starts_still_solves() -> None:
-    """``held_starts=0`` (no random starts for the held angles that lose their branch along a
-    cycle) is a valid setting: the held sets then rely on their neighbours' solutions alone."""
+    """No starts of their own (random or from the table) for the held angles that lose their
+    branch along a cycle is a valid setting: the held sets then rely on their neighbours'
+    solutions alone."""
     import dataclasses
 
     _, panda, reference, _ = next(r for r in ROBOTS if r[0] == "panda")
-    robot = dataclasses.replace(panda, ik=dataclasses.replace(panda.ik, held_starts=0))
+    alone = dataclasses.replace(panda.ik, held_starts=0, held_per_branch=0)
+    robot = dataclasses.replace(panda, ik=alone)
     low, high = robot.position_limits.T
     q_true = np.random.default_rng(5).uniform(low, high, size=(20, 7))
     targets = reference.tool(q_true)

@@ -117,11 +117,11 @@ class NumericIK:
 
     Build it with :meth:`for_chain`. Without ``near``, each target is refined from the starts of
     a :class:`~baseplace.model.ik_seeds.SeedTable` (the table's tool poses nearest the target, on
-    every branch) and :attr:`n_starts` seeded random ones, and each configuration keeps the first
-    converged solution (in start order) on its branch; a target none of the starts reaches is tried
-    again from :attr:`retry_starts` more. With ``near`` (the previous point of a move), each
-    configuration is refined from its own previous solution and must stay on its branch, so a
-    configuration is one branch along the whole cycle.
+    every branch), with :attr:`n_starts` seeded random ones (none by default), and each
+    configuration keeps the first converged solution (in start order) on its branch; a target none
+    of the starts reaches is tried again from :attr:`retry_starts` random ones. With ``near`` (the
+    previous point of a move), each configuration is refined from its own previous solution and
+    must stay on its branch, so a configuration is one branch along the whole cycle.
 
     Attributes
     ----------
@@ -132,25 +132,30 @@ class NumericIK:
         The held (revolute) joint of a redundant arm.
     free_values : tuple of float
         Its held angles [rad], one set of configurations each; NaN for the set where it is free.
-    n_starts, retry_starts, max_iterations, seed : int
+    n_starts : int
+        Random starts of a target's first round besides the table's: none by default, since the
+        table's :data:`~baseplace.model.ik_seeds.PER_BRANCH` starts per branch find as many
+        configurations alone; with :attr:`table_starts` off, the first round's only starts.
+    retry_starts, max_iterations, seed : int
     held_starts, held_per_branch : int
-        Random starts, and table starts per branch, for a held angle its neighbour's solutions
-        do not reach (the free set is the fallback for those).
+        Random starts (none by default), and table starts per branch, for a held angle its
+        neighbour's solutions do not reach (the free set is the fallback for those).
     retry_iterations : int
         Iterations of each retry start: a pose none of the first starts reaches is often one that
         converges slowly.
     table_starts : bool
-        Start from the seed tables (False: random starts only, as in earlier versions).
+        Start from the seed tables (False: random starts only, as in earlier versions, which
+        used ``n_starts=8``).
     """
 
     limits: FloatArray
     branches: Branches
     free_joint: int | None = None
     free_values: tuple[float, ...] = ()
-    n_starts: int = 8
+    n_starts: int = 0
     retry_starts: int = 128
-    held_starts: int = 4
-    held_per_branch: int = 1
+    held_starts: int = 0
+    held_per_branch: int = 2
     retry_iterations: int = 100
     max_iterations: int = 40
     seed: int = 0
@@ -375,7 +380,7 @@ class NumericIK:
         """Refine ``starts`` (R, S, n) of the targets ``rows`` and keep, per branch not found yet,
         the first converged solution on it (S may be the branches, one start each); ``stall``
         as in :func:`~baseplace.kernels.ik_levenberg.solve_from_starts`."""
-        if len(rows) == 0 or starts.shape[1] == 0:  # nothing to refine (``held_starts=0``)
+        if len(rows) == 0 or starts.shape[1] == 0:  # nothing to refine (no held starts)
             return
         refined, ok = solve_from_starts(
             chain,

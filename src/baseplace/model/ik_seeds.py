@@ -20,7 +20,11 @@ configuration solved (``benchmarks/bench_ik.py`` gives the times): the Panda's 4
 configurations were found 2,801 times with the tables and 2,676 with the 64 random starts used
 before (2,811 with 256), the xArm7's 4,106 and 3,941; within 3 of the 64 random starts on the
 z1, so100 and TIAGo; 420 against 434 on the PR2. Numeric IK of the UR5e found 98.8% of its closed
-form's configurations, against 96.2%. The solver took a half to a fifth of the time.
+form's configurations, against 96.2%. The solver took a half to a fifth of the time. Those
+figures had 8 random starts after the table's; without them (and with :data:`PER_BRANCH` 4
+rather than 3), on 1,000 poses per arm, the configurations found are within 5 of them on the
+so100, z1, TIAGo and PR2 and 0.8–1.0% more on the xArm7 and Panda, and the solves 1.17–2.4x
+faster.
 """
 
 from __future__ import annotations
@@ -35,8 +39,10 @@ from ..kernels.compiled import spread, thread_count
 
 #: Joint vectors in a table (per set of limits: each held angle of a redundant arm has its own).
 TABLE_SIZE = 16_384
-#: Table starts per branch and target.
-PER_BRANCH = 3
+#: Table starts per branch and target. With four, the table alone finds as many configurations as
+#: three and 8 random starts did, in less time (see the module's docstring): a random start is
+#: far from the target and runs longer before it converges or is given up.
+PER_BRANCH = 4
 #: Weight of the tool's rotation-matrix entries in the features, as a share of the arm's reach.
 ROTATION_SHARE = 0.25
 #: The neighbours may be this much further than the nearest ((1 + eps) times; scipy's ``eps``):
