@@ -29,13 +29,18 @@ TOLERANCE = 1e-10
 MAX_STEP = 0.5
 #: Times a step is solved again with the joints it would push through a bound left out.
 ACTIVE_SET_PASSES = 3
-#: Every this many iterations a start must have halved its error (or be within
-#: :data:`STALL_ERROR`), or it is given up: a start that has fallen into a local minimum against
-#: the limits creeps on for its whole iteration budget otherwise (on the Panda, from random
-#: starts with up to 100 iterations, it cut the time per start threefold and kept about 5 in 6
-#: of the starts that converged: more starts for the same time).
+#: Every this many iterations a start must have cut its error to :data:`STALL_RATIO` of what it
+#: was (or be within :data:`STALL_ERROR`), or it is given up: a start that has fallen into a local
+#: minimum against the limits creeps on for its whole iteration budget otherwise (on the Panda,
+#: from random starts with up to 100 iterations, halving cut the time per start threefold and
+#: kept about 5 in 6 of the starts that converged: more starts for the same time).
 STALL_ITERATIONS = 10
 STALL_ERROR = 1e-4
+#: A quarter rather than a half: on the six arms of ``benchmarks/bench_ik.py`` (1,000 poses each),
+#: 12-20% fewer iterations and 1.06-1.13x faster solves, and of 22,596 configurations found 24
+#: lost (17 on the xArm7, 4 on the Panda). A start that converges from the seed table gets from
+#: about 0.1 to 1e-10 in 6-7 iterations; one that only halves its error every 7 would need 200.
+STALL_RATIO = 0.25
 
 #: A chain as :func:`tool_and_jacobian` takes it (:func:`chain_arrays`).
 ChainArrays = tuple[FloatArray, FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]
@@ -307,8 +312,9 @@ def refine(
     work: tuple[np.ndarray, ...],
 ) -> bool:
     """Levenberg–Marquardt from ``q`` (n,), refined in place inside ``[low, high]``; True when
-    the error ends below :data:`TOLERANCE`. Given up when the error has not halved in
-    ``stall_iterations`` (see :data:`STALL_ITERATIONS`). ``work`` is :func:`workspace`."""
+    the error ends below :data:`TOLERANCE`. Given up when the error has not fallen to
+    :data:`STALL_RATIO` of itself in ``stall_iterations`` (see :data:`STALL_ITERATIONS`).
+    ``work`` is :func:`workspace`."""
     offset, place_r, place_p, prismatic, tool_r, tool_p = arrays
     rot, pos, jac, err, new_rot, new_pos, new_jac, new_err, step, trial, axes, m, a, y, free = work
     n = q.shape[0]
@@ -322,7 +328,7 @@ def refine(
         if error < TOLERANCE:
             return True
         if iteration > 0 and iteration % stall_iterations == 0:
-            if error > 0.5 * checkpoint and error > STALL_ERROR:
+            if error > STALL_RATIO * checkpoint and error > STALL_ERROR:
                 break
             checkpoint = error
         bounded_step(q, low, high, jac, err, rows, damping, step, free, a, y)

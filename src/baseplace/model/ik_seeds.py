@@ -52,10 +52,11 @@ APPROXIMATION = 1.0
 PARALLEL_QUERIES = 256
 #: Every this many rows of a table has one joint on a bound.
 BOUND_SHARE = 4
-#: Iterations in which a table start must halve its error, or be given up (random starts: 10,
-#: :data:`~baseplace.kernels.ik_levenberg.STALL_ITERATIONS`). A table start with a solution on
-#: its branch converges in a median of 6–7 iterations; on the z1, so100, Panda, xArm7 and TIAGo,
-#: 7 cut the iterations by 6–21% and lost none of the 3,019 branches found (5: 10–36%, 3 lost).
+#: Iterations in which a table start must cut its error to a quarter (``STALL_RATIO``), or be
+#: given up (random starts: 10, :data:`~baseplace.kernels.ik_levenberg.STALL_ITERATIONS`). A
+#: table start with a solution on its branch converges in a median of 6–7 iterations; on the z1,
+#: so100, Panda, xArm7 and TIAGo, 7 cut the iterations by 6–21% and lost none of the 3,019
+#: branches found (5: 10–36%, 3 lost), when a start had to halve its error.
 TABLE_STALL_ITERATIONS = 7
 
 
