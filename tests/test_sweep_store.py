@@ -118,7 +118,9 @@ def test_another_problems_folder_is_refused(tmp_path: Path) -> None:
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_map_killed_and_run_again_gives_the_uninterrupted_map(tmp_path: Path, sig: int) -> None:
     task = tmp_path / "task.yaml"
-    task.write_text(MINIMAL_TASK)  # 40,401 bases: three steps
+    # 201 x 601 bases: eight steps in two passes of four (a pass marks its steps done together,
+    # so a map of one pass would be complete by the first mark)
+    task.write_text(MINIMAL_TASK.replace('y: "-1:0.01:1"', 'y: "-1.5:0.005:1.5"'))
     command = [sys.executable, "-m", "baseplace.cli", "map", str(task), "--quiet"]
     whole = subprocess.run([*command, "--out", str(tmp_path / "whole")], capture_output=True, timeout=300)
     assert whole.returncode == 0, whole.stderr
@@ -127,7 +129,9 @@ def test_map_killed_and_run_again_gives_the_uninterrupted_map(tmp_path: Path, si
     done = out / "map.sweep" / "done.npy"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and run.poll() is None:
-        if done.exists() and np.load(done, mmap_mode="r").any():
+        marks = np.load(done, mmap_mode="r") if done.exists() else np.zeros(1, dtype=bool)
+        if marks.any():
+            assert not marks.all(), "the first pass ended the sweep: the test needs a larger map"
             os.kill(run.pid, sig)
             break
         time.sleep(0.02)
