@@ -112,6 +112,12 @@ def test_indices_are_checked():
         s.bases([[0, 0]])
     with pytest.raises(ValueError, match="integers"):
         s.bases([[0.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match="out of the grid"):
+        s.bases(np.array([[0, -1, 0]], dtype=np.intp))
+    # other integer types take the converting path, to the same bases
+    np.testing.assert_array_equal(s.bases(np.array([[2, 1, 0]], dtype=np.int32)), [[2.0, 1.0, 0.0]])
+    with pytest.raises(ValueError, match="out of the grid"):
+        s.bases(np.array([[0, 2, 0]], dtype=np.uint8))
 
 
 def test_all_indices_enumerates_in_ravel_order():

@@ -6,6 +6,7 @@ import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
+from functools import cached_property
 from numbers import Real
 
 import numpy as np
@@ -187,15 +188,20 @@ class SearchSpace:
         """Number of coordinates d (3 or 4)."""
         return len(self.names)
 
-    @property
+    # cached: a search asks for these at every step (PACS: thousands of times a run)
+    @cached_property
     def shape(self) -> tuple[int, ...]:
         """Number of values per coordinate, ``(n_x, n_y, n_z[, n_yaw])``."""
         return tuple(v.size for v in self.values)
 
-    @property
+    @cached_property
     def size(self) -> int:
         """Number of grid points."""
         return math.prod(self.shape)
+
+    @cached_property
+    def _index_ends(self) -> NDArray[np.intp]:
+        return np.array(self.shape, dtype=np.intp)
 
     def bases(self, indices: ArrayLike) -> NDArray[np.float64]:
         """Coordinates of grid points.
@@ -221,10 +227,11 @@ class SearchSpace:
         idx = np.asarray(indices)
         if idx.shape[-1:] != (self.dims,):
             raise ValueError(f"indices must have shape (..., {self.dims}), got {idx.shape}")
-        if idx.size and not np.issubdtype(idx.dtype, np.integer):
-            raise ValueError(f"indices must be integers, got dtype {idx.dtype}")
-        idx = idx.astype(np.intp, copy=False)
-        if idx.size and (np.any(idx < 0) or np.any(idx >= np.array(self.shape))):
+        if idx.dtype != np.intp:  # the searches' own indices are: no dtype checks on their path
+            if idx.size and not np.issubdtype(idx.dtype, np.integer):
+                raise ValueError(f"indices must be integers, got dtype {idx.dtype}")
+            idx = idx.astype(np.intp)
+        if idx.size and ((idx < 0) | (idx >= self._index_ends)).any():
             raise ValueError("indices out of the grid")
         return idx
 
