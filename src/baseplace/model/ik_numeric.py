@@ -278,8 +278,8 @@ class NumericIK:
         per_branch: int = PER_BRANCH,
     ) -> tuple[FloatArray, NDArray[np.int64]]:
         """A first round's starts (T, S, n) for targets (T, 3 | 4, 4), and the iterations in which
-        each must cut its error to a quarter (S,): the seed table's (unless :attr:`table_starts` is off), then
-        ``count`` seeded random ones."""
+        each must cut its error to a quarter (S,): the seed table's (unless :attr:`table_starts`
+        is off), then ``count`` seeded random ones."""
         random = self._starts(chain, count, limits, salt)
         random = np.broadcast_to(random, (len(targets), *random.shape))
         stall = np.full(count, STALL_ITERATIONS)
