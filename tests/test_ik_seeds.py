@@ -78,7 +78,7 @@ def test_numeric_ik_from_the_tables_finds_the_closed_forms_configurations() -> N
     allowed = np.maximum(1e-8, 100 * TOLERANCE / smallest)
     assert (gap < allowed).all(), f"gaps {gap[gap >= allowed]} over {allowed[gap >= allowed]}"
     assert not (found.feasible & ~closed.feasible).any()
-    # measured: 99.3% (tables with 8 random starts: 98.8%; 64 random starts before the tables: 96.2%)
+    # measured: 99.1% (tables with 8 random starts: 98.8%; 64 random starts before the tables: 96.2%)
     share = both.sum() / closed.feasible.sum()
     assert share >= 0.975, f"{share:.3f} of the closed form's configurations found"
 
