@@ -141,6 +141,16 @@ def test_callback_sees_every_iteration(method):
     assert [s.best_cost for s in seen] == list(r.history)
 
 
+def test_an_intermediate_results_trace_stays_as_it_was_while_the_run_goes_on(method):
+    seen = []
+    r = run_search(method, quadratic, tiny_space(), seed=0, callback=seen.append, **options(method))
+    for s in seen:  # the results themselves, kept while later iterations appended to the trace
+        assert len(s.trace) <= len(r.trace)
+        np.testing.assert_array_equal(s.trace, r.trace[: len(s.trace)])
+    if method in ("pacs", "pacs-t"):  # the asked batches: one per iteration
+        assert [len(s.trace) for s in seen] == list(range(1, r.iterations + 1))
+
+
 def test_pacs_never_exceeds_the_budget_even_when_ants_explore():
     # q0 = 0: pure roulette, so nearly every ant is new; 10 iterations x 5 ants + the start > 50.
     r = run_search("pacs", quadratic, tiny_space(), budget=50, seed=0, q0=0.0)

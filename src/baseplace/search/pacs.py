@@ -134,6 +134,7 @@ class PACS(Strategy):
         self.n_ants, self.q0, self.rho, self.xi = int(n_ants), q0, rho, xi
         start = space.centre_indices() if initial is None else space.nearest_indices(initial)
         self.initial_indices = start
+        self.initial_base = space.bases(start)
         self.initial_cost = float(cache(start[None, :])[0])
         self.notes: list[str] = []
         self.cost_floor = 0.0
@@ -204,7 +205,7 @@ class PACS(Strategy):
             "pheromone": [t.copy() for t in self.tau],
             "tau0": self.tau0,
             "initial_indices": self.initial_indices.copy(),
-            "initial_base": self.space.bases(self.initial_indices),
+            "initial_base": self.initial_base.copy(),
             "initial_cost": self.initial_cost,
             "params": {"n_ants": self.n_ants, "q0": self.q0, "rho": self.rho, "xi": self.xi},
         }

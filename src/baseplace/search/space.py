@@ -272,6 +272,8 @@ class SearchSpace:
     def unravel(self, flat: ArrayLike) -> NDArray[np.intp]:
         """Indices (..., d) of flat (C-order) grid indices (...,)."""
         f = np.asarray(flat, dtype=np.int64)
+        if f.ndim == 0:  # one base (a search's best, at every step): a third of the time
+            return np.array(np.unravel_index(int(f), self.shape), dtype=np.intp)
         return np.stack(np.unravel_index(f, self.shape), axis=-1).astype(np.intp)
 
     def all_indices(self, chunk: int = SWEEP_CHUNK) -> Iterator[NDArray[np.intp]]:

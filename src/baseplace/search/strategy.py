@@ -71,6 +71,35 @@ class Strategy(ABC):
         return {}
 
 
+class _Batches:
+    """An append-only stack of equally shaped batches (n, d), grown by doubling.
+
+    :meth:`stacked` is a read-only view, not a copy: rows once written never change, and a
+    buffer outgrown is never written again, so an intermediate result's trace stays valid while
+    the run goes on (a copy at every step made the trace's cost grow with the square of the
+    iterations).
+    """
+
+    def __init__(self, dims: int) -> None:
+        self._buffer = np.zeros((0, 0, dims))
+        self.count = 0
+
+    def append(self, batch: NDArray[np.float64]) -> None:
+        if self.count == 0:
+            self._buffer = np.empty((16, *batch.shape))
+        elif self.count == len(self._buffer):
+            grown = np.empty((2 * self.count, *self._buffer.shape[1:]))
+            grown[: self.count] = self._buffer
+            self._buffer = grown
+        self._buffer[self.count] = batch  # a batch of another shape raises, as np.array would
+        self.count += 1
+
+    def stacked(self) -> NDArray[np.float64]:
+        view = self._buffer[: self.count]
+        view.flags.writeable = False
+        return view
+
+
 def drive(
     strategy: Strategy,
     cache: CachedObjective,
@@ -108,13 +137,13 @@ def drive(
     t0 = time.perf_counter() if start is None else start
     space = cache.space
     history: list[float] = []
-    asked: list[NDArray[np.float64]] = []
+    asked = _Batches(space.dims)
 
     def current(message: str, success: bool | None = None) -> SearchResult:
         own = strategy.best()
         cost, flat = own if own is not None else (cache.best_cost, cache.best_flat)
         if trace_asked:
-            trace = np.array(asked) if asked else np.zeros((0, 0, space.dims))
+            trace = asked.stacked()
         else:
             trace = space.bases(cache.evaluated_indices())
         return build_result(
