@@ -87,11 +87,13 @@ class _Batches:
     def append(self, batch: NDArray[np.float64]) -> None:
         if self.count == 0:
             self._buffer = np.empty((16, *batch.shape))
+        elif batch.shape != self._buffer.shape[1:]:
+            raise ValueError(f"a batch of shape {batch.shape} after {self._buffer.shape[1:]}")
         elif self.count == len(self._buffer):
             grown = np.empty((2 * self.count, *self._buffer.shape[1:]))
             grown[: self.count] = self._buffer
             self._buffer = grown
-        self._buffer[self.count] = batch  # a batch of another shape raises, as np.array would
+        self._buffer[self.count] = batch
         self.count += 1
 
     def stacked(self) -> NDArray[np.float64]:
