@@ -8,7 +8,7 @@ import pytest
 
 import baseplace as bp
 from baseplace.kernels.criteria import joint_criteria, over_the_move, piece_times
-from baseplace.kernels.move import move_criteria_of_paths
+from baseplace.kernels.move import move_criteria_of_paths, path_samples
 from baseplace.kernels.quadrature import chebyshev_rule
 from baseplace.kernels.trajectories import QUADRATURE_NODES, breakpoints, sample_pieces
 
@@ -28,9 +28,10 @@ def test_fused_move_equals_the_kernels_composed(name: str, profile: str) -> None
     tau = robot.inverse_dynamics(q, qd, qdd)
     shape = (len(q_start), *times.shape, robot.n_joints)
     composed = joint_criteria(tau.reshape(shape), qd.reshape(shape), np.diff(cuts), rule)
+    path = path_samples(profile, duration, times)
     for rows in (slice(None), slice(0, 2)):  # the parallel and the serial kernel
         fused = over_the_move(
-            *move_criteria_of_paths(robot.chain, profile, q_start[rows], q_goal[rows], duration, times, rule),
+            *move_criteria_of_paths(robot.chain, q_start[rows], q_goal[rows], path, rule),
             np.diff(cuts),
         )
         for got, expected in zip(fused, composed, strict=True):

@@ -2,8 +2,11 @@
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from search_helpers import OPTIMUM, bowl, quadratic, small_space, tiny_space
 
+from baseplace.kernels.pheromone import greatest_values, nth_greatest, roulette
 from baseplace.search import (
     SearchSpace,
     global_pheromone_update,
@@ -42,6 +45,24 @@ def test_select_value_exploits_with_random_ties_and_explores_proportionally():
     roulette = np.array([select_value(tau, 0.0, rng) for _ in range(7000)])
     freq = np.bincount(roulette, minlength=3) / roulette.size
     np.testing.assert_allclose(freq, [1 / 7, 3 / 7, 3 / 7], atol=0.02)  # Eq. 8, alpha = 1
+
+
+# a few distinct levels, so that ties are common, as in a colony's first iterations
+_levels = st.sampled_from([1e-3, 0.01, 0.0108, 0.01072, 0.25, 3.0])
+
+
+@given(st.lists(_levels, min_size=1, max_size=40), st.floats(0.0, 1.0, exclude_max=True), st.data())
+def test_compiled_picks_equal_numpys_reductions(values, u, data):
+    # the pheromone kernels against numpy's own argmax, ties and cumulative sum (the reference
+    # the kernels replaced): the same index, so a seeded run draws the same bases
+    tau = np.array(values)
+    ties = np.flatnonzero(tau == tau.max())
+    assert greatest_values(tau) == (ties[0], ties.size)
+    nth = data.draw(st.integers(0, ties.size - 1))
+    assert nth_greatest(tau, nth) == ties[nth]
+    cum = np.cumsum(tau)
+    expected = min(int(np.searchsorted(cum, u * cum[-1], side="right")), tau.size - 1)
+    assert roulette(tau, u) == expected
 
 
 def test_run_replays_local_then_global_updates_by_hand():

@@ -21,7 +21,7 @@ from .kernels.chain import Chain, FloatArray
 from .kernels.compiled import map_on_threads
 from .kernels.costs import energy_and_index, pacs_t_cost
 from .kernels.criteria import over_the_move, piece_times
-from .kernels.move import move_criteria_of_paths
+from .kernels.move import PathSamples, move_criteria_of_paths, path_samples
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
 from .kernels.short_axes import all_along, any_along, largest, smallest
@@ -54,6 +54,7 @@ _FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE, _FOOTPR
         Reason.COLLISION,
     )
 )
+_LARGEST_FLOAT = float(np.finfo(np.float64).max)
 
 
 def configurations(robot: RobotModel, task: Task) -> tuple[str, ...]:
@@ -158,13 +159,24 @@ class _Setup:
         return np.array([m.duration_s for m in self.task.moves])
 
     @cached_property
-    def pieces_by_duration(self) -> dict[float, tuple[FloatArray, FloatArray]]:
-        """Per move duration [s], the sample times of each piece of its profile (P, K) [s] and the
-        pieces' durations (P,) [s]."""
-        out: dict[float, tuple[FloatArray, FloatArray]] = {}
+    def targets(self) -> FloatArray:
+        """Every move's start and goal in the world, in cycle order: (2M, 3) points or (2M, 4, 4)
+        poses."""
+        return np.stack([p for m in self.task.moves for p in (m.start, m.goal)])
+
+    @cached_property
+    def any_unlimited(self) -> bool:
+        return bool(self.robot.unlimited.any())
+
+    @cached_property
+    def pieces_by_duration(self) -> dict[float, tuple[PathSamples, FloatArray]]:
+        """Per move duration [s], its profile sampled on each piece and the pieces' durations
+        (P,) [s]."""
+        out: dict[float, tuple[PathSamples, FloatArray]] = {}
+        profile = self.task.profile
         for duration_s, _ in self.move_groups:
-            cuts = breakpoints(self.task.profile) * duration_s
-            out[duration_s] = (piece_times(cuts, self.rule), np.diff(cuts))
+            cuts = breakpoints(profile) * duration_s
+            out[duration_s] = (path_samples(profile, duration_s, piece_times(cuts, self.rule)), np.diff(cuts))
         return out
 
     @cached_property
@@ -244,7 +256,8 @@ class _Setup:
         reason = np.where(on_zone[:, None], _FOOTPRINT, reason)
         q_start, q_goal = q_ends[:, 0::2], q_ends[:, 1::2]  # (N, M, k, n)
         delta = q_goal - q_start
-        delta = np.where(robot.unlimited, wrap_angle(delta), delta)  # unlimited joints: short way
+        if self.any_unlimited:
+            delta = np.where(robot.unlimited, wrap_angle(delta), delta)  # unlimited joints: short way
         q_goal = q_start + delta
 
         rate_factor = peak_rate_factor(task.profile)
@@ -400,21 +413,19 @@ class _Setup:
 
         Moves of equal duration and payload go through the kernel together, as extra bases: a
         cycle of thousands of moves then costs a few kernel calls, not one per move."""
-        task, rule = self.task, self.rule
+        rule = self.rule
         n_bases, n_moves, k, n = q_start.shape
         signed = np.empty((n_bases, n_moves, k, n))
         absolute = np.empty((n_bases, n_moves, k, n))
         peak = np.empty((n_bases, n_moves, k, n))
         for (duration_s, _), moves in self.move_groups.items():
-            times, piece_durations_s = self.pieces_by_duration[duration_s]  # (P, K), (P,)
+            path, piece_durations_s = self.pieces_by_duration[duration_s]
             g = len(moves)
             pieces = move_criteria_of_paths(
                 self.move_chains[moves[0]],
-                task.profile,
                 q_start[:, moves].reshape(n_bases * g, k, n),
                 q_goal[:, moves].reshape(n_bases * g, k, n),
-                duration_s,
-                times,
+                path,
                 rule,
             )  # (N g, k, P, n) each
             crit = over_the_move(*pieces, piece_durations_s)
@@ -433,8 +444,7 @@ class _Setup:
         per configuration that covers the whole cycle (one configuration for all its points), and
         the first joint out of its range per configuration (-1 if none), both (N, k)."""
         robot, task = self.robot, self.task
-        targets = np.stack([p for m in task.moves for p in (m.start, m.goal)])  # (2M, 3 | 4, 4)
-        local = in_base_frames(targets, bases)  # (N, 2M, ...)
+        local = in_base_frames(self.targets, bases)  # (N, 2M, ...)
         configuration = None if task.configuration == "auto" else task.configuration
         if robot.ik.is_numeric:
             # continue every configuration from the previous point, so a branch stays a branch
@@ -489,5 +499,8 @@ def _choose_configuration(
         speed_excess,
         np.where(reason == _TORQUE_LIMIT, torque_excess, 0.0),
     )
-    closest = np.argmin(np.where(furthest, np.nan_to_num(excess, nan=np.inf), np.inf), axis=1)
+    # among the furthest, a NaN excess ranks with the rest (inf) and an infinite one just before it
+    # (np.nan_to_num(excess, nan=inf) would do this at ten times the cost on a search's few bases)
+    ranked = np.where(np.isnan(excess), np.inf, np.minimum(excess, _LARGEST_FLOAT))
+    closest = np.argmin(np.where(furthest, ranked, np.inf), axis=1)
     return np.where(any_ok, cheapest, closest), any_ok

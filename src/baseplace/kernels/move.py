@@ -11,7 +11,7 @@ ever made. The pieces are the same compiled functions the separate kernels use
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import cast
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -97,13 +97,37 @@ def _fused(
 _fused_serial, _fused_parallel = serial_and_parallel(_fused, cache=True, nogil=True, error_model="numpy")
 
 
+@dataclass(frozen=True)
+class PathSamples:
+    """A move's normalised path ``s`` and its first and second time derivatives [1/s, 1/s^2] at
+    the quadrature nodes of every piece, (T,) each with T = P K samples in piece order: what
+    every call for the same move duration shares (a search makes one call per step)."""
+
+    s: FloatArray
+    rate: FloatArray
+    acceleration: FloatArray
+    n_pieces: int
+
+
+def path_samples(profile: str, duration_s: float, piece_nodes: FloatArray) -> PathSamples:
+    """:class:`PathSamples` of a move of ``profile`` lasting ``duration_s`` [s], sampled at
+    ``piece_nodes`` (P, K) [s], the Chebyshev–Lobatto nodes of each smooth piece."""
+    n_pieces, n_nodes = piece_nodes.shape
+    piece = np.repeat(np.arange(n_pieces), n_nodes)
+    s, ds, dds = normalised_path(profile, piece_nodes.ravel() / duration_s, piece)
+    return PathSamples(
+        s=np.ascontiguousarray(s, dtype=float),
+        rate=np.ascontiguousarray(ds / duration_s, dtype=float),
+        acceleration=np.ascontiguousarray(dds / duration_s**2, dtype=float),
+        n_pieces=n_pieces,
+    )
+
+
 def move_criteria_of_paths(
     chain: Chain,
-    profile: str,
     q_start: FloatArray,
     q_goal: FloatArray,
-    duration_s: float,
-    piece_nodes: FloatArray,
+    path: PathSamples,
     rule: ChebyshevRule,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Signed work, absolute work and peak torque on each piece of a move, for many joint ends.
@@ -112,12 +136,10 @@ def move_criteria_of_paths(
     ----------
     chain : Chain
         The robot with the move's payload.
-    profile : str
     q_start, q_goal : ndarray, shape (..., n)
         Joint ends of the move [rad or m].
-    duration_s : float
-    piece_nodes : ndarray, shape (P, K)
-        Sample times [s] of each smooth piece (Chebyshev–Lobatto nodes of ``rule``).
+    path : PathSamples
+        The move's profile at the nodes of ``rule`` on each piece (:func:`path_samples`).
     rule : ChebyshevRule
 
     Returns
@@ -126,24 +148,23 @@ def move_criteria_of_paths(
         Over [-1, 1] of each piece (multiply the works by half the piece's duration); as
         :func:`~baseplace.kernels.quadrature.move_criteria` of the sampled torques.
     """
-    n_pieces, n_nodes = piece_nodes.shape
-    piece = np.repeat(np.arange(n_pieces), n_nodes)
-    s, ds, dds = normalised_path(profile, piece_nodes.ravel() / duration_s, piece)
+    n_pieces = path.n_pieces
     start = np.asarray(q_start, dtype=float)
+    goal = np.asarray(q_goal, dtype=float)
+    if goal.shape != start.shape:
+        goal = np.broadcast_to(goal, start.shape)
     batch, n = start.shape[:-1], start.shape[-1]
     flat_start = np.ascontiguousarray(start.reshape(-1, n))
-    flat_goal = np.ascontiguousarray(
-        np.broadcast_to(np.asarray(q_goal, dtype=float), start.shape).reshape(-1, n)
-    )
+    flat_goal = np.ascontiguousarray(goal.reshape(-1, n))
     out = tuple(np.empty((flat_start.shape[0], n_pieces, n)) for _ in range(3))
-    parallel = spread(flat_start.shape[0] * s.size, PARALLEL_SAMPLES)
-    kernel = cast(Callable[..., None], _fused_parallel if parallel else _fused_serial)
+    parallel = spread(flat_start.shape[0] * path.s.size, PARALLEL_SAMPLES)
+    kernel: Callable[..., None] = _fused_parallel if parallel else _fused_serial
     kernel(
         flat_start,
         flat_goal,
-        np.ascontiguousarray(s, dtype=float),
-        np.ascontiguousarray(ds / duration_s, dtype=float),
-        np.ascontiguousarray(dds / duration_s**2, dtype=float),
+        path.s,
+        path.rate,
+        path.acceleration,
         n_pieces,
         *rnea_arrays(chain),
         rule.arrays,

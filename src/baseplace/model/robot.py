@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import cast
 
 import numpy as np
@@ -146,15 +147,17 @@ class RobotModel:
     def n_joints(self) -> int:
         return self.chain.n_joints
 
-    @property
+    @cached_property
     def revolute(self) -> NDArray[np.bool_]:
-        """Which joints are revolute, shape (n,)."""
-        return np.asarray(self.chain.joint_type == REVOLUTE, dtype=np.bool_)
+        """Which joints are revolute, shape (n,); read-only (kept: every evaluation asks)."""
+        return _read_only(np.asarray(self.chain.joint_type == REVOLUTE, dtype=np.bool_))
 
-    @property
+    @cached_property
     def unlimited(self) -> NDArray[np.bool_]:
-        """Revolute joints without a position range: they move the short way, shape (n,)."""
-        return np.asarray(self.revolute & ~np.all(np.isfinite(self.position_limits), axis=-1), dtype=np.bool_)
+        """Revolute joints without a position range: they move the short way, shape (n,);
+        read-only."""
+        limited = np.all(np.isfinite(self.position_limits), axis=-1)
+        return _read_only(np.asarray(self.revolute & ~limited, dtype=np.bool_))
 
     def with_payload(self, mass_kg: float) -> RobotModel:
         """The same robot carrying a point mass at the tool point [kg]."""
@@ -250,3 +253,8 @@ class RobotModel:
             k = labels.index(configuration)
             q, reason, labels = q[..., k : k + 1, :], reason[..., k : k + 1], (configuration,)
         return IKResult(q=q, reason=reason.astype(np.int64), labels=labels)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a

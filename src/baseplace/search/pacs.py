@@ -9,7 +9,9 @@ after every pick, global update (Eq. 6) on the best-so-far base's values with
 
 from __future__ import annotations
 
+import functools
 import time
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -34,6 +36,23 @@ DEFAULTS: dict[str, float] = {
 }
 
 
+def move_towards(tau: NDArray[np.float64], j: int, target: float, rate: float) -> None:
+    """``tau[j] <- tau[j] + rate (target - tau[j])`` in place: Eq. 6 (``target = 1 / C_bs``,
+    ``rate = rho``) and Eq. 9 (``target = tau0``, ``rate = xi``). Written this way, not as
+    ``(1 - rate) tau[j] + rate target``, so that a value at the target stays exactly there and
+    ties between untouched values stay ties."""
+    tau[j] = tau[j] + rate * (target - tau[j])
+
+
+@functools.cache
+def _picks() -> ModuleType:
+    """The compiled picks, imported on a run's first pick: numba is not loaded with the table of
+    methods (``baseplace --help`` reads the defaults above)."""
+    from ..kernels import pheromone
+
+    return pheromone
+
+
 def local_pheromone_update(tau: NDArray[np.float64], j: int, tau0: float, xi: float) -> NDArray[np.float64]:
     """Eq. 9 on value ``j``: ``tau[j] <- (1 - xi) tau[j] + xi tau0``.
 
@@ -55,7 +74,7 @@ def local_pheromone_update(tau: NDArray[np.float64], j: int, tau0: float, xi: fl
         still at ``tau0`` stays exactly ``tau0`` and ties between untouched values stay ties.
     """
     out = np.array(tau, dtype=float)
-    out[j] = out[j] + xi * (tau0 - out[j])
+    move_towards(out, j, tau0, xi)
     return out
 
 
@@ -81,7 +100,7 @@ def global_pheromone_update(
         A new array, ``tau[j] + rho (1 / C_bs - tau[j])``.
     """
     out = np.array(tau, dtype=float)
-    out[j] = out[j] + rho * (1.0 / best_cost - out[j])
+    move_towards(out, j, 1.0 / best_cost, rho)
     return out
 
 
@@ -102,12 +121,11 @@ def select_value(tau: NDArray[np.float64], q0: float, rng: np.random.Generator) 
     -------
     j : int
     """
+    picks = _picks()
     if rng.random() < q0:
-        best = np.flatnonzero(tau == tau.max())
-        return int(best[0]) if best.size == 1 else int(best[rng.integers(best.size)])
-    cum = np.cumsum(tau)
-    j = int(np.searchsorted(cum, rng.random() * cum[-1], side="right"))
-    return min(j, tau.size - 1)
+        first, ties = picks.greatest_values(tau)
+        return int(first) if ties == 1 else int(picks.nth_greatest(tau, int(rng.integers(ties))))
+    return int(picks.roulette(tau, rng.random()))
 
 
 class PACS(Strategy):
@@ -170,9 +188,9 @@ class PACS(Strategy):
         """Build ``n_ants`` tours, applying the local update after every pick; (n_ants, d)."""
         ants = np.empty((self.n_ants, self.space.dims), dtype=np.intp)
         for k in range(self.n_ants):
-            for i in range(self.space.dims):
-                j = select_value(self.tau[i], self.q0, self.rng)
-                self.tau[i] = local_pheromone_update(self.tau[i], j, self.tau0, self.xi)
+            for i, tau in enumerate(self.tau):
+                j = select_value(tau, self.q0, self.rng)
+                move_towards(tau, j, self.tau0, self.xi)  # Eq. 9, in place: the run owns tau
                 ants[k, i] = j
         return ants
 
@@ -191,8 +209,8 @@ class PACS(Strategy):
         if np.isfinite(self.best_cost):
             best = self.space.unravel(np.int64(self.best_flat))
             deposit_cost = max(self.best_cost, self.cost_floor)
-            for i in range(self.space.dims):
-                self.tau[i] = global_pheromone_update(self.tau[i], int(best[i]), deposit_cost, self.rho)
+            for tau, j in zip(self.tau, best.tolist(), strict=True):
+                move_towards(tau, j, 1.0 / deposit_cost, self.rho)  # Eq. 6, in place
 
     def best(self) -> tuple[float, int] | None:
         return self.best_cost, self.best_flat
