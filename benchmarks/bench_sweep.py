@@ -76,10 +76,15 @@ def samples(problem: study.PlacementProblem, bases: int) -> int:
     return bases * len(configurations(problem.robot, task)) * len(task.moves) * per_move
 
 
+def duration(seconds: float) -> str:
+    """Seconds to print, in ms below 0.1 s (a one-base call would print as 0.001 s)."""
+    return f"{seconds * 1e3:8.2f} ms" if seconds < 0.1 else f"{seconds:8.3f} s "
+
+
 def row(name: str, wall_s: float, n_samples: int, pin_s: float, extra: str = "") -> None:
     yardstick = n_samples * pin_s
     print(
-        f"{name:38} {wall_s:9.3f} s  {n_samples:>13,} samples  pin.rnea loop {yardstick:9.3f} s  "
+        f"{name:38} {duration(wall_s)}  {n_samples:>13,} samples  pin.rnea loop {duration(yardstick)}  "
         f"ratio {yardstick / wall_s:6.1f}x  {extra}"
     )
 
@@ -167,7 +172,8 @@ def main() -> None:
     base = problem.human_base()
     problem.evaluate(base)
     one = median_time(lambda: problem.evaluate(base), 50)
-    row("example3.yaml one-base evaluate", one, samples(problem, 1), pin_s)
+    pin_call = f"(pin.rnea {pin_s * 1e6:.2f} us a call today)"
+    row("example3.yaml one-base evaluate", one, samples(problem, 1), pin_s, pin_call)
     pacs = median_time(lambda: study.run_method(problem, "pacs", seed=0, budget=500), args.repeats)
     evaluations = study.run_method(problem, "pacs", seed=0, budget=500).result.evaluations
     row(f"example3.yaml PACS, {evaluations} evaluations", pacs, samples(problem, evaluations), pin_s)

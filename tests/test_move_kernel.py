@@ -36,3 +36,23 @@ def test_fused_move_equals_the_kernels_composed(name: str, profile: str) -> None
         )
         for got, expected in zip(fused, composed, strict=True):
             np.testing.assert_allclose(got, expected[rows], rtol=1e-12, atol=1e-10)
+
+
+def test_an_element_with_a_nan_end_gets_nan_criteria_and_leaves_the_others_alone() -> None:
+    # the evaluator marks configurations with no IK solution by NaN ends and relies on the
+    # kernel to skip them; the others must come out as they do in a batch of their own
+    robot = bp.load_robot("ur5e")
+    rng = np.random.default_rng(3)
+    q_start = rng.uniform(-2, 2, size=(40, robot.n_joints))
+    q_goal = q_start + rng.uniform(-1.5, 1.5, size=q_start.shape)
+    rule = chebyshev_rule(QUADRATURE_NODES["cubic"])
+    path = path_samples("cubic", 0.9, piece_times(breakpoints("cubic") * 0.9, rule))
+    missing = np.zeros(len(q_start), dtype=bool)
+    missing[[0, 7, 8, 39]] = True
+    q_start[0, 2] = np.nan  # a start
+    q_goal[[7, 8, 39], 4] = np.nan  # goals of the others
+    together = move_criteria_of_paths(robot.chain, q_start, q_goal, path, rule)
+    alone = move_criteria_of_paths(robot.chain, q_start[~missing], q_goal[~missing], path, rule)
+    for got, expected in zip(together, alone, strict=True):
+        assert np.isnan(got[missing]).all()
+        np.testing.assert_array_equal(got[~missing], expected)

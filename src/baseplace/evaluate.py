@@ -386,33 +386,17 @@ class _Setup:
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Per-move signed work (N, M, k, n), and over the cycle the per-joint energy, absolute
         work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n); NaN for a
-        configuration with no IK solution at some point, whose dynamics are skipped."""
-        ends_known = all_along(np.isfinite(q_start), 3) & all_along(np.isfinite(q_goal), 3)  # (N, M, k)
-        solved = all_along(ends_known, 1)  # (N, k)
-        if solved.all():
-            return self._solved_criteria(q_start, q_goal)
-        base, config = np.nonzero(solved)
-        # the solved (base, configuration) pairs as bases of one configuration each: (V, M, 1, n)
-        parts = self._solved_criteria(
-            q_start[base, :, config][:, :, None], q_goal[base, :, config][:, :, None]
-        )
-        n_bases, n_moves, k, n = q_start.shape
-        move_work = np.full((n_bases, n_moves, k, n), np.nan)
-        move_work[base, :, config] = parts[0][:, :, 0]
-        per_cycle = []
-        for part in parts[1:]:
-            full = np.full((n_bases, k, n), np.nan)
-            full[base, config] = part[:, 0]
-            per_cycle.append(full)
-        return move_work, per_cycle[0], per_cycle[1], per_cycle[2]
-
-    def _solved_criteria(
-        self, q_start: FloatArray, q_goal: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """:meth:`_move_criteria` of configurations that all have their joint ends.
+        configuration with no IK solution at some point, whose dynamics are skipped.
 
         Moves of equal duration and payload go through the kernel together, as extra bases: a
         cycle of thousands of moves then costs a few kernel calls, not one per move."""
+        ends_known = all_along(np.isfinite(q_start), 3) & all_along(np.isfinite(q_goal), 3)  # (N, M, k)
+        solved = all_along(ends_known, 1)  # (N, k)
+        if not solved.all():
+            # a configuration without a point of the cycle gets no dynamics at any move: NaN ends,
+            # which the kernel skips (in place of gathering the solved ones and scattering back)
+            missing = ~solved[:, None, :, None]
+            q_start, q_goal = np.where(missing, np.nan, q_start), np.where(missing, np.nan, q_goal)
         rule = self.rule
         n_bases, n_moves, k, n = q_start.shape
         signed = np.empty((n_bases, n_moves, k, n))

@@ -47,7 +47,7 @@ def _fused(
 ) -> None:
     """Per batch element b of joint ends (B, n): the criteria (B, P, n) of the move whose
     normalised path ``s, ds, dds`` (T = P K samples, rates already divided by the duration) runs
-    from ``q_start[b]`` to ``q_goal[b]``."""
+    from ``q_start[b]`` to ``q_goal[b]``; NaN, with no dynamics computed, where an end is NaN."""
     n_batch, n = q_start.shape
     samples = s.shape[0]
     n_nodes = samples // n_pieces
@@ -60,6 +60,12 @@ def _fused(
         dynamics = rnea_workspace(mass.shape[0])
         criteria = criteria_workspace(rule)
         for b in range(block * ELEMENT_BLOCK, min((block + 1) * ELEMENT_BLOCK, n_batch)):
+            if not (np.isfinite(q_start[b]).all() and np.isfinite(q_goal[b]).all()):
+                # no IK solution at an end: no dynamics, NaN criteria
+                signed[b] = np.nan
+                absolute[b] = np.nan
+                peak[b] = np.nan
+                continue
             for j in range(n):
                 delta = q_goal[b, j] - q_start[b, j]
                 for t in range(samples):
@@ -137,7 +143,7 @@ def move_criteria_of_paths(
     chain : Chain
         The robot with the move's payload.
     q_start, q_goal : ndarray, shape (..., n)
-        Joint ends of the move [rad or m].
+        Joint ends of the move [rad or m]; an element with a NaN end is skipped (NaN criteria).
     path : PathSamples
         The move's profile at the nodes of ``rule`` on each piece (:func:`path_samples`).
     rule : ChebyshevRule

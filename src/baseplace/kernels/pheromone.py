@@ -56,4 +56,3 @@ def roulette(tau: NDArray[np.float64], u: float) -> int:
         if running > threshold:
             return j
     return n - 1
-
