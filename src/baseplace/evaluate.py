@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from .cell_check import CellCheck
 from .evaluation import Evaluation
 from .kernels.chain import Chain, FloatArray
+from .kernels.choice import choose_configurations
 from .kernels.compiled import map_on_threads
 from .kernels.costs import energy_and_index, pacs_t_cost
 from .kernels.criteria import over_the_move, piece_times
@@ -54,7 +55,6 @@ _FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE, _FOOTPR
         Reason.COLLISION,
     )
 )
-_LARGEST_FLOAT = float(np.finfo(np.float64).max)
 
 
 def configurations(robot: RobotModel, task: Task) -> tuple[str, ...]:
@@ -472,19 +472,17 @@ def _choose_configuration(
 
     A feasible base keeps its cheapest feasible configuration (``auto``). An infeasible one reports
     the configuration that got furthest through the checks and, among those stopped by a rated
-    limit, the one that misses it by the least.
+    limit, the one that misses it by the least (:func:`~.kernels.choice.choose_configurations`).
     """
-    cheapest = np.argmin(masked_cost, axis=1)
-    any_ok = any_along(reason == _FEASIBLE, axis=1)
-    stage = np.where(reason == _NOT_FINITE, -1, reason)
-    furthest = stage == largest(stage, axis=1)[:, None]
-    excess = np.where(
-        reason == _VELOCITY_LIMIT,
-        speed_excess,
-        np.where(reason == _TORQUE_LIMIT, torque_excess, 0.0),
+    n_bases = masked_cost.shape[0]
+    choice = np.empty(n_bases, dtype=np.intp)
+    any_ok = np.empty(n_bases, dtype=np.bool_)
+    choose_configurations(
+        np.ascontiguousarray(masked_cost, dtype=np.float64),
+        np.ascontiguousarray(reason, dtype=np.int64),
+        np.ascontiguousarray(speed_excess, dtype=np.float64),
+        np.ascontiguousarray(torque_excess, dtype=np.float64),
+        choice,
+        any_ok,
     )
-    # among the furthest, a NaN excess ranks with the rest (inf) and an infinite one just before it
-    # (np.nan_to_num(excess, nan=inf) would do this at ten times the cost on a search's few bases)
-    ranked = np.where(np.isnan(excess), np.inf, np.minimum(excess, _LARGEST_FLOAT))
-    closest = np.argmin(np.where(furthest, ranked, np.inf), axis=1)
-    return np.where(any_ok, cheapest, closest), any_ok
+    return choice, any_ok

@@ -1,0 +1,86 @@
+"""Which configuration each base keeps, compiled: one pass over the (base, configuration) table
+where numpy took ten (a search step of a few bases noticed each of them)."""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .chain import FloatArray
+from .reasons import Reason
+
+_FEASIBLE = int(Reason.FEASIBLE)
+_VELOCITY_LIMIT = int(Reason.VELOCITY_LIMIT)
+_TORQUE_LIMIT = int(Reason.TORQUE_LIMIT)
+_NOT_FINITE = int(Reason.NOT_FINITE)
+_LARGEST_FLOAT = float(np.finfo(np.float64).max)
+
+
+@numba.njit(cache=True, nogil=True)
+def _first_smallest(values: FloatArray) -> int:
+    """``np.argmin`` of a row: the first smallest value, or the first NaN if there is one."""
+    best = 0
+    for c in range(values.shape[0]):
+        if math.isnan(values[c]):
+            return c
+        if values[c] < values[best]:
+            best = c
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _closest_to_feasible(
+    reason: NDArray[np.int64], speed_excess: FloatArray, torque_excess: FloatArray, key: FloatArray
+) -> int:
+    """Of one base's configurations, the one that got furthest through the checks (``NOT_FINITE``
+    counts as the least far) and, among those stopped by a rated limit, misses it by the least;
+    a NaN excess ranks last, an infinite one just before it. ``key`` (k,) is workspace."""
+    k = reason.shape[0]
+    furthest = -1
+    for c in range(k):
+        stage = -1 if reason[c] == _NOT_FINITE else reason[c]
+        furthest = max(furthest, stage)
+    for c in range(k):
+        stage = -1 if reason[c] == _NOT_FINITE else reason[c]
+        excess = 0.0
+        if reason[c] == _VELOCITY_LIMIT:
+            excess = speed_excess[c]
+        elif reason[c] == _TORQUE_LIMIT:
+            excess = torque_excess[c]
+        if stage != furthest or math.isnan(excess):
+            key[c] = math.inf
+        else:
+            key[c] = min(excess, _LARGEST_FLOAT)
+    return _first_smallest(key)
+
+
+@numba.njit(cache=True, nogil=True)
+def choose_configurations(
+    masked_cost: FloatArray,
+    reason: NDArray[np.int64],
+    speed_excess: FloatArray,
+    torque_excess: FloatArray,
+    choice: NDArray[np.intp],
+    any_feasible: NDArray[np.bool_],
+) -> None:
+    """The configuration kept at each base, into ``choice`` (N,), and whether any is feasible,
+    into ``any_feasible`` (N,), from the masked costs (``inf`` unless feasible), the reasons and
+    the largest speed and torque ratios over the joints, (N, k) each.
+
+    A feasible base keeps its cheapest feasible configuration (the first of equal ones). An
+    infeasible one keeps :func:`_closest_to_feasible`'s.
+    """
+    key = np.empty(masked_cost.shape[1])
+    for b in range(masked_cost.shape[0]):
+        feasible = False
+        for c in range(masked_cost.shape[1]):
+            if reason[b, c] == _FEASIBLE:
+                feasible = True
+        any_feasible[b] = feasible
+        if feasible:
+            choice[b] = _first_smallest(masked_cost[b])
+        else:
+            choice[b] = _closest_to_feasible(reason[b], speed_excess[b], torque_excess[b], key)
