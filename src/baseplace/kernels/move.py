@@ -103,7 +103,7 @@ def _fused(
 _fused_serial, _fused_parallel = serial_and_parallel(_fused, cache=True, nogil=True, error_model="numpy")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PathSamples:
     """A move's normalised path ``s`` and its first and second time derivatives [1/s, 1/s^2] at
     the quadrature nodes of every piece, (T,) each with T = P K samples in piece order: what
