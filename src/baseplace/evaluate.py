@@ -291,12 +291,12 @@ class _Setup:
         ):
             reason = np.where((reason == _FEASIBLE) & failed, code, reason)
         masked = np.where(reason == _FEASIBLE, cost, np.inf)
-        contacts = self._check_cycles(bases, q_start, delta, reason, masked)
-        contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
+        contacts = self._check_cycles(bases, q_start, delta, reason, masked, cost_only)
         choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
         rows = np.arange(n_bases)
         if cost_only:
             return {"cost": np.where(any_ok, masked[rows, choice], np.inf)}
+        contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
 
         base_reason = reason[rows, choice]
         limit_ratio = np.where(
@@ -344,11 +344,16 @@ class _Setup:
         delta: FloatArray,
         reason: NDArray[np.int64],
         masked: FloatArray,
+        cost_only: bool = False,
     ) -> dict[str, np.ndarray]:
         """Check the cycles of the feasible configurations against the cell, cheapest first, until
         each base has one free of contact; a configuration in contact gets the collision reason
         and an infinite cost (``reason`` and ``masked``, (N, k), change in place). Returns the
-        contact arrays of :class:`Evaluation` per configuration, (N, k) each."""
+        contact arrays of :class:`Evaluation` per configuration, (N, k) each (none for
+        ``cost_only`` when there is no cycle to check: a search step does not read them)."""
+        check = self.cell_check
+        if cost_only and (check is None or not check.checks_cycle):
+            return {}
         n_bases, k = masked.shape
         out: dict[str, np.ndarray] = {
             "clearance_m": np.full((n_bases, k), np.nan),
@@ -358,7 +363,6 @@ class _Setup:
             "contact_time_s": np.full((n_bases, k), np.nan),
             "clearance_at_least": np.zeros((n_bases, k), dtype=np.bool_),
         }
-        check = self.cell_check
         if check is None or not check.checks_cycle:
             return out
         order = np.argsort(masked, axis=1, kind="stable")
