@@ -1,5 +1,6 @@
-"""The compiled configuration choice against the rule written out in numpy (as the evaluator had
-it before the kernel), on random tables with every reason, ties, NaN and infinite excesses."""
+"""The compiled reasons and configuration choice against the rules written out in numpy (as the
+evaluator had them before the kernels), on random tables with every reason, ties, NaN and
+infinite values."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from baseplace.kernels.choice import choose_configurations
+from baseplace.kernels.choice import choose_configurations, most_basic_failures, rated_limit_reasons
 from baseplace.kernels.reasons import Reason
 
 
@@ -49,3 +50,54 @@ def test_the_compiled_choice_is_the_numpy_rule(n_bases: int, k: int, data) -> No
     expected_choice, expected_ok = choice_by_numpy(masked, reason, speed, torque)
     np.testing.assert_array_equal(any_ok, expected_ok)
     np.testing.assert_array_equal(choice, expected_choice)
+
+
+def _codes(data, size: int) -> np.ndarray:
+    return np.array(
+        data.draw(st.lists(st.sampled_from(list(Reason)), min_size=size, max_size=size)), dtype=np.int64
+    )
+
+
+@settings(max_examples=200)
+@given(st.integers(1, 5), st.integers(1, 6), st.integers(1, 4), st.data())
+def test_a_configuration_fails_at_its_most_basic_failure_over_the_cycle(n_bases, n_points, k, data) -> None:
+    # point reasons mostly feasible, so that both all-feasible and mixed cycles occur
+    codes = _codes(data, n_bases * n_points * k)
+    keep = np.array(data.draw(st.lists(st.booleans(), min_size=codes.size, max_size=codes.size)))
+    point_reasons = np.where(keep, codes, int(Reason.FEASIBLE)).reshape(n_bases, n_points, k)
+    failed = point_reasons != Reason.FEASIBLE
+    first = np.where(failed, point_reasons, np.iinfo(np.int64).max).min(axis=1)
+    expected = np.where(failed.any(axis=1), first, int(Reason.FEASIBLE))
+    out = np.empty((n_bases, k), dtype=np.int64)
+    most_basic_failures(point_reasons, out)
+    np.testing.assert_array_equal(out, expected)
+
+
+_value = st.sampled_from([0.3, 1.0, 1.7, np.inf, -np.inf, np.nan])
+
+
+@settings(max_examples=200)
+@given(st.integers(1, 5), st.integers(1, 6), st.data())
+def test_rated_limits_and_non_finite_criteria_are_checked_in_order(n_bases, k, data) -> None:
+    shape = (n_bases, k)
+    # reach and range failures already there, as the IK leaves them
+    reason = np.where(
+        np.array(data.draw(st.lists(st.booleans(), min_size=n_bases * k, max_size=n_bases * k))),
+        int(Reason.FEASIBLE),
+        _codes(data, n_bases * k),
+    ).reshape(shape)
+    speed, torque, cost, index_ed, pacs_t = (
+        np.array(data.draw(st.lists(_value, min_size=reason.size, max_size=reason.size))).reshape(shape)
+        for _ in range(5)
+    )
+    expected = reason.copy()
+    for failed, code in (
+        (speed > 1, Reason.VELOCITY_LIMIT),
+        (torque > 1, Reason.TORQUE_LIMIT),
+        (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), Reason.NOT_FINITE),
+    ):
+        expected = np.where((expected == Reason.FEASIBLE) & failed, int(code), expected)
+    got, masked = reason.copy(), np.empty(shape)
+    rated_limit_reasons(got, speed, torque, cost, index_ed, pacs_t, masked)
+    np.testing.assert_array_equal(got, expected)
+    np.testing.assert_array_equal(masked, np.where(expected == Reason.FEASIBLE, cost, np.inf))

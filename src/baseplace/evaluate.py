@@ -18,14 +18,14 @@ from numpy.typing import ArrayLike, NDArray
 from .cell_check import CellCheck
 from .evaluation import Evaluation
 from .kernels.chain import Chain, FloatArray
-from .kernels.choice import choose_configurations
+from .kernels.choice import choose_configurations, most_basic_failures, rated_limit_reasons
 from .kernels.compiled import map_on_threads
 from .kernels.costs import energy_and_index, pacs_t_cost
 from .kernels.criteria import over_the_move, piece_times
 from .kernels.move import PathSamples, move_criteria_of_paths, path_samples
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
-from .kernels.short_axes import all_along, any_along, largest, smallest
+from .kernels.short_axes import all_along, largest
 from .kernels.spatial import in_base_frames, wrap_angle
 from .kernels.symmetry import turns_about_base_vertical, yaw_sources
 from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
@@ -283,14 +283,12 @@ class _Setup:
         speed_ratio = peak_rate / robot.velocity_limits
         torque_ratio = peak / robot.torque_limits
         speed_excess, torque_excess = largest(speed_ratio), largest(torque_ratio)  # (N, k)
-        for failed, code in (
-            (speed_excess > 1, _VELOCITY_LIMIT),
-            (torque_excess > 1, _TORQUE_LIMIT),
-            # every criterion, not only the one searched: feasibility must not depend on it
-            (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), _NOT_FINITE),
-        ):
-            reason = np.where((reason == _FEASIBLE) & failed, code, reason)
-        masked = np.where(reason == _FEASIBLE, cost, np.inf)
+        reason = np.ascontiguousarray(reason, dtype=np.int64)  # changed in place from here
+        masked = np.empty(reason.shape)
+        speed_excess, torque_excess, cost, index_ed, pacs_t = _floats(
+            speed_excess, torque_excess, cost, index_ed, pacs_t
+        )
+        rated_limit_reasons(reason, speed_excess, torque_excess, cost, index_ed, pacs_t, masked)
         contacts = self._check_cycles(bases, q_start, delta, reason, masked, cost_only)
         choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
         rows = np.arange(n_bases)
@@ -454,15 +452,19 @@ class _Setup:
         q = np.swapaxes(paths, 1, 2)  # (N, 2M, k, n), a view of the paths (N, k, 2M, n)
         # a configuration fails at its most basic failure over the cycle's points: a point out of
         # reach is reported as such even if another point only breaks a joint's range
-        failed = reasons != _FEASIBLE
-        first_failure = smallest(np.where(failed, reasons, np.iinfo(np.int64).max), axis=1)
-        reason = np.where(any_along(failed, axis=1), first_failure, _FEASIBLE)
+        reason = np.empty((reasons.shape[0], reasons.shape[2]), dtype=np.int64)
+        most_basic_failures(np.ascontiguousarray(reasons, dtype=np.int64), reason)
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
         n_bases, n_points, k, n = q.shape
         range_joint = np.empty(n_bases * k, dtype=np.int64)
         flat = paths.reshape(n_bases * k, n_points, n)
         first_joint_outside(flat, robot.position_limits[:, 0], robot.position_limits[:, 1], range_joint)
-        return q, reason.astype(np.int64), range_joint.reshape(n_bases, k)
+        return q, reason, range_joint.reshape(n_bases, k)
+
+
+def _floats(*arrays: np.ndarray) -> tuple[FloatArray, ...]:
+    """Arrays as the compiled kernels take them: contiguous float64."""
+    return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in arrays)
 
 
 def _choose_configuration(
@@ -481,12 +483,8 @@ def _choose_configuration(
     n_bases = masked_cost.shape[0]
     choice = np.empty(n_bases, dtype=np.intp)
     any_ok = np.empty(n_bases, dtype=np.bool_)
+    masked_cost, speed_excess, torque_excess = _floats(masked_cost, speed_excess, torque_excess)
     choose_configurations(
-        np.ascontiguousarray(masked_cost, dtype=np.float64),
-        np.ascontiguousarray(reason, dtype=np.int64),
-        np.ascontiguousarray(speed_excess, dtype=np.float64),
-        np.ascontiguousarray(torque_excess, dtype=np.float64),
-        choice,
-        any_ok,
+        masked_cost, np.ascontiguousarray(reason, dtype=np.int64), speed_excess, torque_excess, choice, any_ok
     )
     return choice, any_ok

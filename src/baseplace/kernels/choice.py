@@ -1,5 +1,6 @@
-"""Which configuration each base keeps, compiled: one pass over the (base, configuration) table
-where numpy took ten (a search step of a few bases noticed each of them)."""
+"""Why each configuration fails, and which one each base keeps, compiled: one pass over the
+(base, configuration) table each, where numpy took three to ten (a search step of a few bases
+noticed every one of them). The codes and their order are :class:`~.reasons.Reason`'s."""
 
 from __future__ import annotations
 
@@ -16,7 +17,55 @@ _FEASIBLE = int(Reason.FEASIBLE)
 _VELOCITY_LIMIT = int(Reason.VELOCITY_LIMIT)
 _TORQUE_LIMIT = int(Reason.TORQUE_LIMIT)
 _NOT_FINITE = int(Reason.NOT_FINITE)
+_NO_FAILURE = np.iinfo(np.int64).max
 _LARGEST_FLOAT = float(np.finfo(np.float64).max)
+
+
+@numba.njit(cache=True, nogil=True)
+def most_basic_failures(point_reasons: NDArray[np.int64], out: NDArray[np.int64]) -> None:
+    """Per (base, configuration) the most basic failure over the cycle's points, into ``out``
+    (N, k), from the reasons (N, P, k) of every point: a point out of reach is reported as such
+    even if another point only breaks a joint's range; feasible if every point is."""
+    n_bases, n_points, k = point_reasons.shape
+    for b in range(n_bases):
+        for c in range(k):
+            first = _NO_FAILURE
+            for p in range(n_points):
+                code = point_reasons[b, p, c]
+                if code != _FEASIBLE and code < first:
+                    first = code
+            out[b, c] = _FEASIBLE if first == _NO_FAILURE else first
+
+
+@numba.njit(cache=True, nogil=True)
+def rated_limit_reasons(
+    reason: NDArray[np.int64],
+    speed_excess: FloatArray,
+    torque_excess: FloatArray,
+    cost: FloatArray,
+    index_ed: FloatArray,
+    pacs_t: FloatArray,
+    masked_cost: FloatArray,
+) -> None:
+    """The checks after reach and position ranges, in their order, in place on ``reason`` (N, k):
+    a configuration still feasible whose largest speed or torque ratio exceeds 1 gets that
+    limit's reason, then one with any criterion not finite (every criterion, not only the one
+    searched: feasibility must not depend on it) gets ``NOT_FINITE``. ``masked_cost`` (N, k)
+    receives the cost where the configuration stays feasible, ``inf`` elsewhere."""
+    for b in range(reason.shape[0]):
+        for c in range(reason.shape[1]):
+            code = reason[b, c]
+            if code == _FEASIBLE and speed_excess[b, c] > 1.0:
+                code = _VELOCITY_LIMIT
+            if code == _FEASIBLE and torque_excess[b, c] > 1.0:
+                code = _TORQUE_LIMIT
+            finite = (
+                math.isfinite(cost[b, c]) and math.isfinite(index_ed[b, c]) and math.isfinite(pacs_t[b, c])
+            )
+            if code == _FEASIBLE and not finite:
+                code = _NOT_FINITE
+            reason[b, c] = code
+            masked_cost[b, c] = cost[b, c] if code == _FEASIBLE else math.inf
 
 
 @numba.njit(cache=True, nogil=True)
