@@ -43,14 +43,12 @@ CHUNK_SAMPLES = 270_336
 
 # the codes as plain ints in the batched code: numpy compares an array with an IntEnum member
 # five times slower than with an int, which a small batch (a PACS step) notices
-_FEASIBLE, _POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _NOT_FINITE, _FOOTPRINT, _COLLISION = (
+_POSITION_LIMIT, _VELOCITY_LIMIT, _TORQUE_LIMIT, _FOOTPRINT, _COLLISION = (
     int(code)
     for code in (
-        Reason.FEASIBLE,
         Reason.POSITION_LIMIT,
         Reason.VELOCITY_LIMIT,
         Reason.TORQUE_LIMIT,
-        Reason.NOT_FINITE,
         Reason.FOOTPRINT,
         Reason.COLLISION,
     )
