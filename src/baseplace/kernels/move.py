@@ -10,6 +10,7 @@ ever made. The pieces are the same compiled functions the separate kernels use
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -22,6 +23,15 @@ from .compiled import serial_and_parallel, spread
 from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block, rnea_workspace
 from .quadrature import ELEMENT_BLOCK, ChebyshevRule, RuleArrays, criteria_workspace, element_criteria
 from .trajectories import along_path, normalised_path
+
+
+@numba.njit(cache=True, nogil=True)
+def _all_finite(row: FloatArray) -> bool:
+    """Whether every value of ``row`` is finite (no temporary array, as ``np.isfinite`` makes)."""
+    for value in row:
+        if not math.isfinite(value):
+            return False
+    return True
 
 
 def _fused(
@@ -60,7 +70,7 @@ def _fused(
         dynamics = rnea_workspace(mass.shape[0])
         criteria = criteria_workspace(rule)
         for b in range(block * ELEMENT_BLOCK, min((block + 1) * ELEMENT_BLOCK, n_batch)):
-            if not (np.isfinite(q_start[b]).all() and np.isfinite(q_goal[b]).all()):
+            if not (_all_finite(q_start[b]) and _all_finite(q_goal[b])):
                 # no IK solution at an end: no dynamics, NaN criteria
                 signed[b] = np.nan
                 absolute[b] = np.nan
