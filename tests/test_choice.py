@@ -26,6 +26,12 @@ def choice_by_numpy(masked, reason, speed_excess, torque_excess):
     return np.where(any_ok, cheapest, closest), any_ok
 
 
+def _codes(data, size: int) -> np.ndarray:
+    return np.array(
+        data.draw(st.lists(st.sampled_from(list(Reason)), min_size=size, max_size=size)), dtype=np.int64
+    )
+
+
 _excess = st.sampled_from([0.5, 1.2, 1.2, 3.0, np.inf, np.nan])
 
 
@@ -33,10 +39,7 @@ _excess = st.sampled_from([0.5, 1.2, 1.2, 3.0, np.inf, np.nan])
 @given(st.integers(1, 6), st.integers(1, 8), st.data())
 def test_the_compiled_choice_is_the_numpy_rule(n_bases: int, k: int, data) -> None:
     shape = (n_bases, k)
-    reason = np.array(
-        data.draw(st.lists(st.sampled_from(list(Reason)), min_size=n_bases * k, max_size=n_bases * k))
-    )
-    reason = reason.astype(np.int64).reshape(shape)
+    reason = _codes(data, n_bases * k).reshape(shape)
     # equal costs are common, so that the first of equal ones must be kept
     cost = np.array(
         data.draw(st.lists(st.sampled_from([1.0, 2.0, 2.0, 5.0]), min_size=reason.size, max_size=reason.size))
@@ -52,16 +55,10 @@ def test_the_compiled_choice_is_the_numpy_rule(n_bases: int, k: int, data) -> No
     np.testing.assert_array_equal(choice, expected_choice)
 
 
-def _codes(data, size: int) -> np.ndarray:
-    return np.array(
-        data.draw(st.lists(st.sampled_from(list(Reason)), min_size=size, max_size=size)), dtype=np.int64
-    )
-
-
 @settings(max_examples=200)
 @given(st.integers(1, 5), st.integers(1, 6), st.integers(1, 4), st.data())
 def test_a_configuration_fails_at_its_most_basic_failure_over_the_cycle(n_bases, n_points, k, data) -> None:
-    # point reasons mostly feasible, so that both all-feasible and mixed cycles occur
+    # about half the points feasible, so that both all-feasible and mixed cycles occur
     codes = _codes(data, n_bases * n_points * k)
     keep = np.array(data.draw(st.lists(st.booleans(), min_size=codes.size, max_size=codes.size)))
     point_reasons = np.where(keep, codes, int(Reason.FEASIBLE)).reshape(n_bases, n_points, k)
