@@ -5,6 +5,7 @@ infinite values."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -32,7 +33,7 @@ def _codes(data, size: int) -> np.ndarray:
     )
 
 
-_excess = st.sampled_from([0.5, 1.2, 1.2, 3.0, np.inf, np.nan])
+_excess = st.sampled_from([0.5, 1.2, 1.2, 3.0, np.inf, -np.inf, -1.7976931348623157e308, np.nan])
 
 
 @settings(max_examples=300)
@@ -98,3 +99,16 @@ def test_rated_limits_and_non_finite_criteria_are_checked_in_order(n_bases, k, d
     rated_limit_reasons(got, speed, torque, cost, index_ed, pacs_t, masked)
     np.testing.assert_array_equal(got, expected)
     np.testing.assert_array_equal(masked, np.where(expected == Reason.FEASIBLE, cost, np.inf))
+
+
+@pytest.mark.parametrize(
+    "speed",
+    [[-np.finfo(float).max, -np.inf], [np.inf, np.finfo(float).max], [np.nan, np.inf], [2.0, np.nan]],
+)
+def test_extreme_excesses_rank_as_nan_to_num_ranks_them(speed) -> None:
+    # ties that random tables seldom draw: -inf and -max are one rank, as are inf and max
+    reason = np.full((1, 2), int(Reason.VELOCITY_LIMIT), dtype=np.int64)
+    masked, speed = np.full((1, 2), np.inf), np.array([speed])
+    choice, any_ok = np.empty(1, dtype=np.intp), np.empty(1, dtype=np.bool_)
+    choose_configurations(masked, reason, speed, np.zeros((1, 2)), choice, any_ok)
+    assert choice[0] == choice_by_numpy(masked, reason, speed, np.zeros((1, 2)))[0][0]

@@ -43,16 +43,18 @@ def test_an_element_with_a_nan_end_gets_nan_criteria_and_leaves_the_others_alone
     # kernel to skip them; the others must come out as they do in a batch of their own
     robot = bp.load_robot("ur5e")
     rng = np.random.default_rng(3)
-    q_start = rng.uniform(-2, 2, size=(40, robot.n_joints))
+    q_start = rng.uniform(-2, 2, size=(300, robot.n_joints))  # 300 x 33 samples: the parallel kernel
     q_goal = q_start + rng.uniform(-1.5, 1.5, size=q_start.shape)
     rule = chebyshev_rule(QUADRATURE_NODES["cubic"])
     path = path_samples("cubic", 0.9, piece_times(breakpoints("cubic") * 0.9, rule))
     missing = np.zeros(len(q_start), dtype=bool)
-    missing[[0, 7, 8, 39]] = True
+    missing[[0, 7, 8, 299]] = True
     q_start[0, 2] = np.nan  # a start
-    q_goal[[7, 8, 39], 4] = np.nan  # goals of the others
-    together = move_criteria_of_paths(robot.chain, q_start, q_goal, path, rule)
-    alone = move_criteria_of_paths(robot.chain, q_start[~missing], q_goal[~missing], path, rule)
-    for got, expected in zip(together, alone, strict=True):
-        assert np.isnan(got[missing]).all()
-        np.testing.assert_array_equal(got[~missing], expected)
+    q_goal[[7, 8, 299], 4] = np.nan  # goals of the others
+    for rows in (slice(None), slice(0, 10)):  # the parallel and the serial kernel
+        start, goal, skip = q_start[rows], q_goal[rows], missing[rows]
+        together = move_criteria_of_paths(robot.chain, start, goal, path, rule)
+        alone = move_criteria_of_paths(robot.chain, start[~skip], goal[~skip], path, rule)
+        for got, expected in zip(together, alone, strict=True):
+            assert np.isnan(got[skip]).all()
+            np.testing.assert_array_equal(got[~skip], expected)

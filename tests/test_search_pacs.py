@@ -65,6 +65,13 @@ def test_compiled_picks_equal_numpys_reductions(values, u, data):
     assert roulette(tau, u) == expected
 
 
+@pytest.mark.parametrize("tau", [np.zeros(0), np.array([0.01, np.nan, 0.02])])
+@pytest.mark.parametrize("q0", [0.0, 1.0])  # the roulette and the greedy pick
+def test_select_value_refuses_no_values_or_a_nan(tau, q0):
+    with pytest.raises(ValueError, match="pheromone"):
+        select_value(tau, q0, np.random.default_rng(0))
+
+
 def test_run_replays_local_then_global_updates_by_hand():
     # One free coordinate with three values; cost 10, 5, 20 (x = 0, 1, 2); start at x = 0.
     space = SearchSpace.from_ranges({"x": "0:2", "y": 0, "z": 0})

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from baseplace.kernels import short_axes
-from baseplace.kernels.short_axes import all_along, any_along, largest, smallest
+from baseplace.kernels.short_axes import all_along, largest
 
 shapes = hnp.array_shapes(min_dims=1, max_dims=4, min_side=1, max_side=5)
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
@@ -18,8 +18,6 @@ floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
 def check_all(values: np.ndarray, flags: np.ndarray, axis: int) -> None:
     np.testing.assert_array_equal(largest(values, axis), values.max(axis))
-    np.testing.assert_array_equal(smallest(values, axis), values.min(axis))
-    np.testing.assert_array_equal(any_along(flags, axis), flags.any(axis))
     np.testing.assert_array_equal(all_along(flags, axis), flags.all(axis))
 
 

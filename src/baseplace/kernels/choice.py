@@ -86,7 +86,8 @@ def _closest_to_feasible(
 ) -> int:
     """Of one base's configurations, the one that got furthest through the checks (``NOT_FINITE``
     counts as the least far) and, among those stopped by a rated limit, misses it by the least;
-    a NaN excess ranks last, an infinite one just before it. ``key`` (k,) is workspace."""
+    a NaN excess ranks last, an infinite one just before it (as ``np.nan_to_num(excess,
+    nan=inf)`` ranks them). ``key`` (k,) is workspace."""
     k = reason.shape[0]
     furthest = -1
     for c in range(k):
@@ -102,7 +103,7 @@ def _closest_to_feasible(
         if stage != furthest or math.isnan(excess):
             key[c] = math.inf
         else:
-            key[c] = min(excess, _LARGEST_FLOAT)
+            key[c] = max(min(excess, _LARGEST_FLOAT), -_LARGEST_FLOAT)
     return _first_smallest(key)
 
 

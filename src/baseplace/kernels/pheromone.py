@@ -9,6 +9,8 @@ a pick is the same value to the last bit.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 from numpy.typing import NDArray
@@ -16,13 +18,17 @@ from numpy.typing import NDArray
 
 @numba.njit(cache=True, nogil=True)
 def greatest_values(tau: NDArray[np.float64]) -> tuple[int, int]:
-    """The first index of the largest value of ``tau`` (n,), and how many values equal it."""
-    best = tau[0]
-    first, ties = 0, 1
-    for j in range(1, tau.shape[0]):
-        if tau[j] > best:
-            best, first, ties = tau[j], j, 1
-        elif tau[j] == best:
+    """The first index of the largest value of ``tau`` (n,), and how many values equal it;
+    ``(-1, 0)`` for no values or a NaN among them."""
+    first, ties = -1, 0
+    best = -math.inf
+    for j in range(len(tau)):
+        value = tau[j]
+        if math.isnan(value):
+            return -1, 0
+        if ties == 0 or value > best:
+            best, first, ties = value, j, 1
+        elif value == best:
             ties += 1
     return first, ties
 
@@ -44,11 +50,13 @@ def nth_greatest(tau: NDArray[np.float64], nth: int) -> int:
 def roulette(tau: NDArray[np.float64], u: float) -> int:
     """The value drawn with probability ``tau[j] / sum(tau)`` by the uniform number ``u`` in
     [0, 1): the first ``j`` whose running sum exceeds ``u * sum(tau)`` (the last value if rounding
-    leaves none)."""
+    leaves none); -1 for no values or a NaN among them."""
     n = len(tau)
     total = 0.0
     for j in range(n):
         total += tau[j]
+    if n == 0 or math.isnan(total):
+        return -1
     threshold = u * total
     running = 0.0
     for j in range(n):

@@ -48,16 +48,6 @@ def largest(a: np.ndarray, axis: int = -1) -> np.ndarray:
     return reduce_short(np.maximum, a, axis)
 
 
-def smallest(a: np.ndarray, axis: int = -1) -> np.ndarray:
-    """``a.min(axis)`` over a short axis."""
-    return reduce_short(np.minimum, a, axis)
-
-
-def any_along(a: np.ndarray, axis: int = -1) -> np.ndarray:
-    """``a.any(axis)`` of a boolean array over a short axis."""
-    return reduce_short(np.logical_or, a, axis)
-
-
 def all_along(a: np.ndarray, axis: int = -1) -> np.ndarray:
     """``a.all(axis)`` of a boolean array over a short axis."""
     return reduce_short(np.logical_and, a, axis)

@@ -124,8 +124,13 @@ def select_value(tau: NDArray[np.float64], q0: float, rng: np.random.Generator) 
     picks = _picks()
     if rng.random() < q0:
         first, ties = picks.greatest_values(tau)
+        if ties == 0:
+            raise ValueError("select_value needs at least one pheromone value and no NaN")
         return int(first) if ties == 1 else int(picks.nth_greatest(tau, int(rng.integers(ties))))
-    return int(picks.roulette(tau, rng.random()))
+    j = int(picks.roulette(tau, rng.random()))
+    if j < 0:
+        raise ValueError("select_value needs at least one pheromone value and no NaN")
+    return j
 
 
 class PACS(Strategy):
