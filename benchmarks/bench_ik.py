@@ -11,10 +11,12 @@ Times one ``ik.solve`` call on 10,000 tool poses (FK of random joints in [-pi, p
 and prints the best of ``--repeat`` runs per pose, with the ratio to the built-in. The recognised
 solvers add two 4x4 products per pose and a wrap of the angles to the closed form.
 
-Then the numeric IK of the arms of ``example-robot-data`` that have no closed form: ``--numeric``
-poses each (FK of random joints inside the limits, so every pose is reachable), solved on every
-configuration in one batched call; it prints the time per pose (the best of ``--repeat``, so the
-seed tables' one-off build, about 0.1 s per set of limits, is left out) and the share of poses
+Then the IK of the arms of ``example-robot-data`` that have no six-joint closed form (the Panda
+and the xArm7 get the joint-7 closed form swept, and the numeric solver is timed beside it):
+``--numeric`` poses each (FK of random joints inside the limits, so every pose is reachable),
+solved on every configuration in one batched call; it prints the time per pose (the best of
+``--repeat``, so the seed tables' one-off build, about 0.1 s per set of limits, is left out) and
+the share of poses
 with at least one solution, and the configurations found over all poses (``found``: how
 complete the search is). ``tests/test_ik_suite.py`` checks those solutions
 against Pinocchio. Prints only; asserts nothing. Run ``python benchmarks/bench_ik.py``.
@@ -35,6 +37,8 @@ from baseplace.io.urdf import RobotFileWarning, load_urdf, parse_urdf, urdf_from
 from baseplace.kernels.chain import Chain
 from baseplace.kernels.kinematics import forward_kinematics
 from baseplace.model.ik import IKSolver
+from baseplace.model.ik_held_wrist import HeldWristIK
+from baseplace.model.ik_numeric import NumericIK
 from baseplace.model.ik_recognise import recognise_closed_form
 
 #: Arms of example-robot-data solved numerically: (URDF, tip link), six of the IK suite's
@@ -58,9 +62,11 @@ def _ros_ur5() -> Path:
 
 
 def numeric(poses: int, repeat: int) -> None:
-    """Time per pose and solved share of the numeric IK on :data:`NUMERIC_ARMS`."""
+    """Time per pose and solved share of the numeric IK on :data:`NUMERIC_ARMS`; for an arm that
+    gets the swept joint-7 closed form (:class:`~baseplace.model.ik_held_wrist.HeldWristIK`),
+    the numeric solver beside it, the two alternating run by run."""
     print(f"\nnumeric IK, {poses} reachable poses each, every configuration")
-    print(f"{'arm':<18}{'configurations':>15}{'ms/pose':>10}{'solved':>9}{'found':>8}")
+    print(f"{'arm':<18}{'solver':<13}{'configurations':>15}{'ms/pose':>10}{'solved':>9}{'found':>8}")
     for name, (relative, tip) in NUMERIC_ARMS.items():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RobotFileWarning)
@@ -69,16 +75,25 @@ def numeric(poses: int, repeat: int) -> None:
         rng = np.random.default_rng(0)
         q = rng.uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), (poses, robot.n_joints))
         targets = robot.forward_kinematics(q).tool
-        robot.inverse_kinematics(targets[:4])  # compiles, loads caches
-        best, solved, found = np.inf, 0.0, 0
-        for _ in range(repeat):
-            start = time.perf_counter()
-            result = robot.inverse_kinematics(targets)
-            best = min(best, time.perf_counter() - start)
-            solved = float(result.feasible.any(axis=-1).mean())
-            found = int(result.feasible.sum())
-        labels = len(robot.ik.labels)
-        print(f"{name:<18}{labels:>15}{best / poses * 1e3:>10.3f}{solved:>9.3f}{found:>8}")
+        solvers: dict[str, IKSolver] = {type(robot.ik).__name__: robot.ik}
+        if isinstance(robot.ik, HeldWristIK):
+            solvers["NumericIK"] = NumericIK.for_chain(robot.chain, robot.position_limits)
+        best = dict.fromkeys(solvers, np.inf)
+        for solver in solvers.values():
+            solver.solve(robot.chain, targets[:4])  # compiles, loads caches
+        for run in range(repeat):
+            for label, solver in solvers.items():
+                start = time.perf_counter()
+                _, reason = solver.solve(robot.chain, targets)
+                best[label] = min(best[label], time.perf_counter() - start)
+                feasible = reason == 0
+                solved, found = float(feasible.any(axis=-1).mean()), int(feasible.sum())
+                if run == repeat - 1:
+                    labels = len(solver.labels)
+                    print(
+                        f"{name:<18}{label:<13}{labels:>15}{best[label] / poses * 1e3:>10.3f}"
+                        f"{solved:>9.3f}{found:>8}"
+                    )
 
 
 def _recognised(chain: Chain) -> IKSolver:

@@ -100,3 +100,28 @@ COARSE_TASK = MINIMAL_TASK.replace("0.01", "0.1")
 
 #: Figures a test measured (benchmarks, not assertions), printed at the end of the run by conftest.
 MEASURED: list[str] = []
+
+
+class PinUrdf:
+    """Pinocchio's forward kinematics of a URDF's tip frame, for baseplace's joint vector."""
+
+    def __init__(self, path: str, tip: str, joint_names: tuple[str, ...]) -> None:
+        self.model = pin.buildModelFromUrdf(path)
+        self.data = self.model.createData()
+        self.frame = self.model.getFrameId(tip)
+        self.joints = [self.model.joints[self.model.getJointId(name)] for name in joint_names]
+
+    def tool(self, q: np.ndarray) -> np.ndarray:
+        out = np.full((*q.shape[:-1], 4, 4), np.nan)
+        for index in np.ndindex(q.shape[:-1]):
+            if not np.all(np.isfinite(q[index])):
+                continue
+            config = pin.neutral(self.model)
+            for joint, value in zip(self.joints, q[index], strict=True):
+                if joint.nq == 2:  # a continuous joint: (cos, sin)
+                    config[joint.idx_q : joint.idx_q + 2] = np.cos(value), np.sin(value)
+                else:
+                    config[joint.idx_q] = value
+            pin.framesForwardKinematics(self.model, self.data, config)
+            out[index] = self.data.oMf[self.frame].homogeneous
+        return out

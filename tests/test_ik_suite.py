@@ -17,7 +17,7 @@ import zlib
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import example_robot_data, pinocchio_model
+from helpers import PinUrdf, example_robot_data, pinocchio_model
 
 from baseplace import RobotModel, load_robot
 from baseplace.io.urdf import RobotFileWarning, load_urdf
@@ -29,8 +29,8 @@ URDF_ARMS = {
     "kinova": ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", "RecognisedIK"),
     "so100": ("so_arm_description/urdf/so100.urdf", None, "NumericIK"),
     "z1": ("z1_description/urdf/z1.urdf", "link06", "NumericIK"),
-    "panda": ("panda_description/urdf/panda.urdf", "panda_link8", "NumericIK"),
-    "xarm7": ("xarm_description/urdf/xarm7.urdf", None, "NumericIK"),
+    "panda": ("panda_description/urdf/panda.urdf", "panda_link8", "HeldWristIK"),
+    "xarm7": ("xarm_description/urdf/xarm7.urdf", None, "HeldWristIK"),
     "tiago": ("tiago_description/robots/tiago_no_hand.urdf", "arm_tool_link", "NumericIK"),
     "tiago_pro": ("tiago_pro_description/robots/tiago_pro.urdf", "arm_right_tool_link", "NumericIK"),
     "pr2": ("pr2_description/urdf/pr2.urdf", "r_gripper_tool_frame", "NumericIK"),
@@ -42,31 +42,6 @@ URDF_ARMS = {
     "double_pendulum": ("double_pendulum_description/urdf/double_pendulum.urdf", None, "NumericIK"),
 }
 POSES = 200
-
-
-class PinUrdf:
-    """Pinocchio's forward kinematics of a URDF's tip frame, for baseplace's joint vector."""
-
-    def __init__(self, path: str, tip: str, joint_names: tuple[str, ...]) -> None:
-        self.model = pin.buildModelFromUrdf(path)
-        self.data = self.model.createData()
-        self.frame = self.model.getFrameId(tip)
-        self.joints = [self.model.joints[self.model.getJointId(name)] for name in joint_names]
-
-    def tool(self, q: np.ndarray) -> np.ndarray:
-        out = np.full((*q.shape[:-1], 4, 4), np.nan)
-        for index in np.ndindex(q.shape[:-1]):
-            if not np.all(np.isfinite(q[index])):
-                continue
-            config = pin.neutral(self.model)
-            for joint, value in zip(self.joints, q[index], strict=True):
-                if joint.nq == 2:  # a continuous joint: (cos, sin)
-                    config[joint.idx_q : joint.idx_q + 2] = np.cos(value), np.sin(value)
-                else:
-                    config[joint.idx_q] = value
-            pin.framesForwardKinematics(self.model, self.data, config)
-            out[index] = self.data.oMf[self.frame].homogeneous
-        return out
 
 
 class PinChain:

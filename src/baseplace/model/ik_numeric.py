@@ -53,6 +53,20 @@ _CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
 _TABLE_SALT = 1000  # seeds the tables' draws apart from the random starts'
 
 
+def held_angles(limits: FloatArray) -> tuple[float, ...]:
+    """The self-motion joint's held angles [rad] for its range ``[low, high]``: the
+    :data:`SELF_MOTION_SAMPLES`, then NaN (the joint free, for a pose no held angle reaches)."""
+    low, high = limits
+    span = (max(low, -np.pi), min(high, np.pi))
+    middle = 0.0 if span[0] <= 0.0 <= span[1] else 0.5 * (span[0] + span[1])
+    half = 0.5 * (span[1] - span[0])
+    # the middle first, then outwards: each held angle continues from its neighbour (an
+    # unlimited joint: -180 and +180 deg are one angle, kept once)
+    angles = (float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
+    held = dict.fromkeys(float(wrap_angle(a)) if np.isinf(low) else a for a in angles)
+    return (*held, float("nan"))
+
+
 @dataclass(frozen=True)
 class Branches:
     """Which branch signs a chain's geometry has (see the module's docstring).
@@ -180,15 +194,7 @@ class NumericIK:
         values: tuple[float, ...] = ()
         if n == 7 and chain.joint_type[2] == REVOLUTE:
             free = 2
-            low, high = limits[free]
-            span = (max(low, -np.pi), min(high, np.pi))
-            middle = 0.0 if span[0] <= 0.0 <= span[1] else 0.5 * (span[0] + span[1])
-            half = 0.5 * (span[1] - span[0])
-            # the middle first, then outwards: each held angle continues from its neighbour
-            # (an unlimited joint: -180 and +180 deg are one angle, kept once)
-            angles = (float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
-            held = dict.fromkeys(float(wrap_angle(a)) if np.isinf(low) else a for a in angles)
-            values = (*held, float("nan"))  # and the joint free, for a pose no held angle reaches
+            values = held_angles(limits[free])
         joints = tuple(j for j in range(n) if j != free)
         return cls(limits, Branches.of(chain, joints), free, values, **options)
 
@@ -304,8 +310,12 @@ class NumericIK:
         q = np.full((len(flat), k, n), np.nan)
         found = np.zeros((len(flat), k), dtype=bool)
         previous = None if near is None else np.asarray(near, dtype=float).reshape(len(flat), k, n)
+        context = self._prepare(chain, flat)
         for s, limits in enumerate(sets):
             cols = slice(s * len(names), (s + 1) * len(names))
+            before = None if previous is None else previous[:, cols]
+            if self._solve_set(context, chain, flat, limits, s, q, found, before):
+                continue
             if previous is None:
                 seeds = None if s == 0 else self._seeds(q, s, len(names))
                 self._fill(chain, flat, limits, q[:, cols], found[:, cols], s, seeds)
@@ -329,6 +339,26 @@ class NumericIK:
         q[~found] = np.nan
         reason = np.where(found, Reason.FEASIBLE, Reason.NO_IK_SOLUTION).astype(np.int64)
         return q.reshape(*batch, k, n), reason.reshape(*batch, k)
+
+    def _prepare(self, chain: Chain, targets: FloatArray) -> Any:
+        """What :meth:`_solve_set` needs of a batch of targets (T, 4, 4), computed once."""
+        return None
+
+    def _solve_set(
+        self,
+        context: Any,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        s: int,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+        previous: FloatArray | None,
+    ) -> bool:
+        """Solve set ``s`` in one go, into its columns of q (T, k, n) and ``found`` (T, k), if the
+        solver can (see :class:`~baseplace.model.ik_held_wrist.HeldWristIK`); ``previous`` holds
+        the set's columns of ``near``. False: the set is left to the numeric search."""
+        return False
 
     def _seeds(self, q: FloatArray, s: int, per_set: int) -> FloatArray:
         """Starts for set ``s`` of a redundant arm. A held angle continues the solutions of the set
@@ -422,7 +452,7 @@ class NumericIK:
             # a held angle has the free set as its fallback, which searches as widely as the first
             if np.isfinite(self.free_values[salt]):
                 rounds, per_branch = (self.held_starts,), self.held_per_branch
-        elif self.free_joint is not None:
+        elif self.free_joint is not None and np.isfinite(self.free_values[salt]):
             rounds = (self.n_starts,)  # the first held angle: the free set is its fallback too
         for round_, count in enumerate(rounds):
             if len(todo) == 0:

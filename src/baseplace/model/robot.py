@@ -17,6 +17,7 @@ from ..kernels.reasons import Reason
 from .collision import DEFAULT_LINK_RADIUS_M, Capsules, skeleton
 from .drawing import BodyMeshes
 from .ik import IKSolver, fit_position_limits, is_pose
+from .ik_held_wrist import recognise_held_wrist
 from .ik_numeric import NumericIK
 from .ik_recognise import recognise_closed_form
 
@@ -67,7 +68,9 @@ class RobotModel:
         Zero-based joint whose peak torque enters PACS-T by default.
     ik : IKSolver
         Inverse-kinematics solver; by default the built-ins' closed form when the chain's
-        geometry has one (:func:`~baseplace.model.ik_recognise.recognise_closed_form`), else
+        geometry has one (:func:`~baseplace.model.ik_recognise.recognise_closed_form`), a
+        seven-joint arm's closed form swept along joint 7 where it has one
+        (:mod:`baseplace.model.ik_held_wrist`), else
         :class:`~baseplace.model.ik_numeric.NumericIK` inside ``position_limits``.
     source : str
         Where the parameters come from.
@@ -138,8 +141,10 @@ class RobotModel:
                 f"{self.name}: collision geometry names {len(self.collision.body_names)} bodies, not {n + 1}"
             )
         if self.ik is None:  # the built-ins' closed form if the geometry has one, else numeric
-            solver = recognise_closed_form(self.chain) or NumericIK.for_chain(
-                self.chain, self.position_limits
+            solver = (
+                recognise_closed_form(self.chain)
+                or recognise_held_wrist(self.chain, self.position_limits)
+                or NumericIK.for_chain(self.chain, self.position_limits)
             )
             object.__setattr__(self, "ik", solver)
 

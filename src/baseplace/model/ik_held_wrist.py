@@ -1,0 +1,230 @@
+"""Redundant arms whose joint-7 closed form exists: the Panda and the xArm7, solved by sweeping it.
+
+On the Franka Panda and the UFactory xArm7 the axes of joints 1–3 meet in one point and those of
+joints 5 and 6 in another. With joint 7 held at an angle the arm is then a six-joint one with a
+closed form (:mod:`baseplace.kernels.ik_held_wrist`). Joint 7 is a poor self-motion for a cell,
+though: with the tool pointing down it alone turns the tool's yaw, so no held joint-7 angle could
+follow a cycle whose poses differ in yaw. So the self-motion stays joint 3, as on every seven-joint
+arm (:mod:`baseplace.model.ik_numeric`, same labels), and the closed form is a way to find its
+solutions:
+
+1. every target is solved in closed form at :data:`SWEEP_SAMPLES` joint-7 angles across its range,
+   and at :data:`END_SAMPLES` more inside each of the first :data:`END_INTERVALS` intervals where
+   a slot's solutions begin or end (where the arm stretches and two slots merge: a held angle is
+   often crossed just before);
+2. a held joint-3 angle's starts are where one of the eight solution slots passes it between two
+   samples (interpolated there), or ends within 0.5 rad of it;
+3. the set with joint 3 free starts from each branch's solution in the first held set that has
+   one, then from each slot's solution nearest the middle of joint 7's range; the numeric search
+   runs only for a target none of these serves;
+4. every start is polished by :data:`POLISH_ITERATIONS` Levenberg–Marquardt steps on the chain
+   itself, inside the set's limits, and kept if it reaches the numeric solver's tolerance
+   (:data:`~baseplace.kernels.ik_levenberg.TOLERANCE`); each branch takes its first solution in
+   start order or, with ``near`` (the previous point of a move), the one nearest its previous
+   solution, which is continued first, as long as the numeric solver continues one.
+
+On 400 random reachable poses the sweep found 27% (Panda) and 15% (xArm7) more configurations
+than the numeric search, and 92–94% of those the numeric search found
+(``tests/test_ik_held_wrist.py`` checks it; ``benchmarks/bench_ik.py`` times both).
+
+Recognition: seven revolute joints whose axes 1–3 pass within :data:`MEETING_TOLERANCE` times the
+arm's size of one point and axes 5 and 6 of another, axes 1 and 2, 2 and 3, and 5 and 6 not
+parallel, and neither point on axis 4. The xArm7's URDF, written with ``1.5708``, meets its axes
+only to about a micrometre; the polish on the chain absorbs that.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..kernels.chain import REVOLUTE, Chain, FloatArray
+from ..kernels.ik_geometry import joint_lines
+from ..kernels.ik_held_wrist import gather_starts, sweep_held_wrist
+from ..kernels.ik_levenberg import solve_from_starts
+from ..kernels.spatial import homogeneous, rigid_inverse
+from .ik_numeric import NumericIK
+from .ik_recognise import arm_size
+
+#: Common normals below this times the arm's size count as meeting axes (see the docstring).
+MEETING_TOLERANCE = 1e-5
+#: Levenberg–Marquardt iterations that polish a closed-form solution on the chain.
+POLISH_ITERATIONS = 10
+#: Joint-7 angles at which the closed form is solved, evenly across joint 7's range.
+SWEEP_SAMPLES = 24
+#: Joint-7 intervals (at most, per target) where a slot's solutions begin or end, and the angles
+#: solved again inside each: a held angle is often crossed just before the arm stretches.
+END_INTERVALS = 4
+END_SAMPLES = 3
+_PARALLEL = 1e-3  # |sin| of the angle between two axes below this: parallel
+_SWEPT = 6  # joint 7
+_JUMP = np.pi  # [rad] a change of the wrapped miss this large is a wrap, not a crossing
+_EDGE = 0.5  # [rad] a slot's last solution this near the held angle is a start
+_START_SLACK = 0.1  # [rad] an interpolated start this far outside a range is clipped into it
+
+
+@dataclass(frozen=True)
+class ShoulderWrist:
+    """What the closed form needs of a chain, at its kinematic zero (see
+    :func:`~baseplace.kernels.ik_held_wrist.sweep_held_wrist`)."""
+
+    axes: FloatArray
+    points: FloatArray
+    home: FloatArray
+    shoulder: FloatArray
+    wrist: FloatArray
+
+
+def _nearest_point(
+    p1: FloatArray, u1: FloatArray, p2: FloatArray, u2: FloatArray
+) -> tuple[FloatArray, float]:
+    """The middle of the common normal of two non-parallel lines, and its length."""
+    normal = np.cross(u1, u2)
+    s, t, _ = np.linalg.solve(np.column_stack([u1, -u2, normal]), p2 - p1)
+    a, b = p1 + s * u1, p2 + t * u2
+    return 0.5 * (a + b), float(np.linalg.norm(a - b))
+
+
+def _line_distance(point: FloatArray, p: FloatArray, u: FloatArray) -> float:
+    return float(np.linalg.norm(np.cross(point - p, u)))
+
+
+def shoulder_wrist(chain: Chain, tolerance: float = MEETING_TOLERANCE) -> ShoulderWrist | None:
+    """The chain's closed-form geometry with joint 7 held, or None if it has none."""
+    if chain.n_joints != 7 or np.any(chain.joint_type != REVOLUTE):
+        return None
+    lines = joint_lines(chain)
+    u, p = lines.direction, lines.point
+    if any(np.linalg.norm(np.cross(u[a], u[b])) < _PARALLEL for a, b in ((0, 1), (1, 2), (4, 5))):
+        return None
+    limit = tolerance * arm_size(chain)
+    shoulder, gap_12 = _nearest_point(p[0], u[0], p[1], u[1])
+    wrist, gap_56 = _nearest_point(p[4], u[4], p[5], u[5])
+    if max(gap_12, gap_56, _line_distance(shoulder, p[2], u[2])) > limit:
+        return None
+    if min(_line_distance(shoulder, p[3], u[3]), _line_distance(wrist, p[3], u[3])) < 1e3 * limit:
+        return None  # joint 4 would not change the shoulder-wrist distance
+    return ShoulderWrist(u, p, lines.last_body, shoulder, wrist)
+
+
+@dataclass(frozen=True, eq=False)
+class HeldWristIK(NumericIK):
+    """:class:`~baseplace.model.ik_numeric.NumericIK` whose sets are solved by sweeping the
+    closed form along joint 7 (see the module docstring); build it with :meth:`for_chain`."""
+
+    # the geometry of each chain solved (keyed by its joint placements), found on first use
+    _geometry: dict[bytes, ShoulderWrist | None] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    def __getstate__(self) -> dict[str, object]:
+        return {**super().__getstate__(), "_geometry": {}}
+
+    def _geometry_of(self, chain: Chain) -> ShoulderWrist:
+        key = b"".join(
+            np.ascontiguousarray(a).tobytes()
+            for a in (chain.joint_offset, chain.joint_rotation, chain.joint_translation)
+        )
+        if key not in self._geometry:
+            self._geometry[key] = shoulder_wrist(chain)
+        geometry = self._geometry[key]
+        if geometry is None:
+            raise ValueError("HeldWristIK: the chain has no spherical shoulder with joints 5 and 6 meeting")
+        return geometry
+
+    def _prepare(self, chain: Chain, targets: FloatArray) -> FloatArray:
+        """Every closed-form solution (T, K, 8, 7) at the :data:`SWEEP_SAMPLES` joint-7 angles
+        and, where a slot's solutions begin or end between two of them, at
+        :data:`END_SAMPLES` more in between (joint 7 ascending; NaN where a slot has none)."""
+        low, high = self.limits[_SWEPT]
+        if not (np.isfinite(low) and np.isfinite(high)):
+            low, high = -np.pi, np.pi * (1 - 2 / SWEEP_SAMPLES)
+        samples = np.broadcast_to(np.linspace(low, high, SWEEP_SAMPLES), (len(targets), SWEEP_SAMPLES))
+        g = self._geometry_of(chain)
+        tool = homogeneous(chain.tool_rotation, chain.tool_translation)
+        geometry = (g.axes, g.points, g.home, g.shoulder, g.wrist)
+        flanges = targets @ rigid_inverse(tool)
+        return sweep_held_wrist(flanges, samples, chain.joint_offset, *geometry, END_INTERVALS, END_SAMPLES)
+
+    def _solve_set(
+        self,
+        context: Any,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        s: int,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+        previous: FloatArray | None,
+    ) -> bool:
+        sweep: FloatArray = context
+        n_branches = len(self.branches.names)
+        cols = slice(s * n_branches, (s + 1) * n_branches)
+        held = self.free_values[s]
+        given = None
+        if previous is None and np.isnan(held) and s > 0:
+            # the joint left free: each branch's solution of the first held set that has one
+            held_sets = q[:, : s * n_branches].reshape(len(q), s, n_branches, -1)
+            first_set = np.argmax(np.isfinite(held_sets[..., 0]), axis=1)  # (T, b)
+            given = np.take_along_axis(held_sets, first_set[:, None, :, None], axis=1)[:, 0]
+        starts = _starts(sweep, self.free_joint, held, limits, given)
+        refined, ok = solve_from_starts(chain, targets, starts, limits, POLISH_ITERATIONS)
+        if previous is not None:
+            # each configuration continued from its previous solution first, iterated as long as
+            # the numeric solver's continuation (a move's next point can be a long way off)
+            near = np.ascontiguousarray(np.clip(previous, limits[:, 0], limits[:, 1]))
+            continued, reached = solve_from_starts(chain, targets, near, limits, self.retry_iterations)
+            refined, ok = np.concatenate([continued, refined], axis=1), np.concatenate([reached, ok], axis=1)
+        codes = np.full(ok.shape, -1)
+        codes[ok] = self.branches.code(chain, refined[ok])
+        q_set, found_set = q[:, cols], found[:, cols]
+        for b in range(n_branches):
+            on_branch = codes == b
+            if previous is None:
+                pick = np.argmax(on_branch, axis=1)  # the first solution on the branch
+            else:  # the solution on the branch nearest the previous point's
+                step = np.abs(refined - previous[:, b, None]).sum(axis=-1)
+                pick = np.argmin(np.where(on_branch, step, np.inf), axis=1)
+            hit = on_branch.any(axis=1)
+            if previous is not None:
+                hit &= np.all(np.isfinite(previous[:, b]), axis=-1)
+            q_set[hit, b] = refined[hit, pick[hit]]
+            found_set[hit, b] = True
+        if np.isnan(held) and previous is None:
+            # a pose reachable only between two samples: the numeric search of the free set
+            rows = np.flatnonzero(~found.any(axis=1))
+            if len(rows):
+                q_rows, found_rows = q_set[rows], found_set[rows]
+                self._fill(chain, targets[rows], limits, q_rows, found_rows, s, None)
+                q_set[rows], found_set[rows] = q_rows, found_rows
+        return True
+
+
+def _starts(
+    sweep: FloatArray, joint: int | None, held: float, limits: FloatArray, given: FloatArray | None
+) -> FloatArray:
+    """A set's starts (T, S, 7): ``given`` ones (T, b, 7) first (the held sets' solutions, for
+    the set with the joint free), then those of
+    :func:`~baseplace.kernels.ik_held_wrist.gather_starts`, inside ``limits``."""
+    assert joint is not None
+    n_targets, n_samples, n_slots, n = sweep.shape
+    first = 0 if given is None else given.shape[1]
+    out = np.full((n_targets, first + n_samples * n_slots, n), np.nan)
+    low, high = np.ascontiguousarray(limits[:, 0]), np.ascontiguousarray(limits[:, 1])
+    if given is not None:
+        out[:, :first] = np.clip(given, low, high)
+    counts = gather_starts(sweep, joint, held, low, high, _START_SLACK, _JUMP, _EDGE, out[:, first:])
+    width = first + max(int(counts.max(initial=0)), 1)
+    return np.ascontiguousarray(out[:, :width])
+
+
+def recognise_held_wrist(chain: Chain, limits: FloatArray, **options: Any) -> HeldWristIK | None:
+    """The swept closed-form solver of a seven-joint arm with that geometry, or None."""
+    if shoulder_wrist(chain) is None:
+        return None
+    solver = HeldWristIK.for_chain(chain, limits, **options)
+    assert isinstance(solver, HeldWristIK)
+    return solver
