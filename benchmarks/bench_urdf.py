@@ -5,7 +5,8 @@
 One task of 3 full-pose moves (tool down, turned 90 deg on the way) over a grid of 363 bases, run
 with the built-in ``ur5e``, the ``ur5e`` exported to URDF and loaded back, the UR5 of
 ``example-robot-data`` (ROS's ``ur_description``, closed forms recognised from its geometry) and
-the Panda of ``example-robot-data`` (7 joints: numeric IK with a held self-motion joint). Prints
+the Panda of ``example-robot-data`` (7 joints, a held self-motion joint: the joint-7 closed form
+swept, and beside it the numeric IK it had before). Prints
 the median wall time of each and its ratio to the built-in; asserts nothing. Needs the test
 dependencies (``make test`` installs them).
 """
@@ -13,6 +14,7 @@ dependencies (``make test`` installs them).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import statistics
 import sys
 import tempfile
@@ -30,6 +32,7 @@ import baseplace as bp  # noqa: E402
 from baseplace import study  # noqa: E402
 from baseplace.io.urdf import RobotFileWarning, load_urdf, save_urdf  # noqa: E402
 from baseplace.kernels.spatial import homogeneous, rpy_to_matrix  # noqa: E402
+from baseplace.model.ik_numeric import NumericIK  # noqa: E402
 from baseplace.search import SearchSpace  # noqa: E402
 
 
@@ -78,6 +81,9 @@ def main() -> None:
                 example_robot_data("panda_description/urdf/panda.urdf"), tip="panda_link8"
             ),
         }
+    panda = robots["Panda (example-robot-data)"]
+    numeric = NumericIK.for_chain(panda.chain, panda.position_limits)
+    robots["Panda, numeric IK"] = dataclasses.replace(panda, ik=numeric)
     print(f"3 full-pose moves over {SPACE.size} bases, exhaustive search, medians of {args.repeats}")
     reference = None
     for name, robot in robots.items():

@@ -20,8 +20,11 @@ solutions:
 4. every start is polished by :data:`POLISH_ITERATIONS` Levenberg–Marquardt steps on the chain
    itself, inside the set's limits, and kept if it reaches the numeric solver's tolerance
    (:data:`~baseplace.kernels.ik_levenberg.TOLERANCE`); each branch takes its first solution in
-   start order or, with ``near`` (the previous point of a move), the one nearest its previous
-   solution, which is continued first, as long as the numeric solver continues one.
+   start order.
+
+With ``near`` (the previous point of a move) each configuration is continued from its previous
+solution, as by the numeric solver; only one that loses its branch there is searched for along a
+sweep of its target, and takes the solution on its branch nearest its previous one.
 
 On 400 random reachable poses the sweep found 27% (Panda) and 15% (xArm7) more configurations
 than the numeric search, and 92–94% of those the numeric search found
@@ -135,7 +138,12 @@ class HeldWristIK(NumericIK):
             raise ValueError("HeldWristIK: the chain has no spherical shoulder with joints 5 and 6 meeting")
         return geometry
 
-    def _prepare(self, chain: Chain, targets: FloatArray) -> FloatArray:
+    def _prepare(self, chain: Chain, targets: FloatArray) -> dict[str, FloatArray]:
+        # the sweep of every target, made by the first set that needs it (with ``near``, only
+        # the configurations that lose their branch need one, each set its own few rows)
+        return {}
+
+    def _sweep(self, chain: Chain, targets: FloatArray) -> FloatArray:
         """Every closed-form solution (T, K, 8, 7) at the :data:`SWEEP_SAMPLES` joint-7 angles
         and, where a slot's solutions begin or end between two of them, at
         :data:`END_SAMPLES` more in between (joint 7 ascending; NaN where a slot has none)."""
@@ -160,40 +168,35 @@ class HeldWristIK(NumericIK):
         found: NDArray[np.bool_],
         previous: FloatArray | None,
     ) -> bool:
-        sweep: FloatArray = context
         n_branches = len(self.branches.names)
         cols = slice(s * n_branches, (s + 1) * n_branches)
+        q_set, found_set = q[:, cols], found[:, cols]
         held = self.free_values[s]
+        if previous is not None:
+            # continue each configuration from its previous solution (as the numeric solver
+            # does); one that loses its branch there looks for it again along the sweep
+            had = np.all(np.isfinite(previous), axis=-1)
+            self._continue(chain, targets, limits, previous, q_set, found_set)
+            lost = np.flatnonzero((had & ~found_set).any(axis=1))
+            if len(lost):
+                sweep = self._sweep(chain, targets[lost])
+                starts = _starts(sweep, self.free_joint, held, limits, previous[lost])
+                refined, codes = self._polish(chain, targets[lost], starts, limits)
+                _assign(q_set, found_set, lost, refined, codes, previous[lost])
+            found_set &= had
+            return True
+        if "all" not in context:
+            context["all"] = self._sweep(chain, targets)
         given = None
-        if previous is None and np.isnan(held) and s > 0:
+        if np.isnan(held) and s > 0:
             # the joint left free: each branch's solution of the first held set that has one
             held_sets = q[:, : s * n_branches].reshape(len(q), s, n_branches, -1)
             first_set = np.argmax(np.isfinite(held_sets[..., 0]), axis=1)  # (T, b)
             given = np.take_along_axis(held_sets, first_set[:, None, :, None], axis=1)[:, 0]
-        starts = _starts(sweep, self.free_joint, held, limits, given)
-        refined, ok = solve_from_starts(chain, targets, starts, limits, POLISH_ITERATIONS)
-        if previous is not None:
-            # each configuration continued from its previous solution first, iterated as long as
-            # the numeric solver's continuation (a move's next point can be a long way off)
-            near = np.ascontiguousarray(np.clip(previous, limits[:, 0], limits[:, 1]))
-            continued, reached = solve_from_starts(chain, targets, near, limits, self.retry_iterations)
-            refined, ok = np.concatenate([continued, refined], axis=1), np.concatenate([reached, ok], axis=1)
-        codes = np.full(ok.shape, -1)
-        codes[ok] = self.branches.code(chain, refined[ok])
-        q_set, found_set = q[:, cols], found[:, cols]
-        for b in range(n_branches):
-            on_branch = codes == b
-            if previous is None:
-                pick = np.argmax(on_branch, axis=1)  # the first solution on the branch
-            else:  # the solution on the branch nearest the previous point's
-                step = np.abs(refined - previous[:, b, None]).sum(axis=-1)
-                pick = np.argmin(np.where(on_branch, step, np.inf), axis=1)
-            hit = on_branch.any(axis=1)
-            if previous is not None:
-                hit &= np.all(np.isfinite(previous[:, b]), axis=-1)
-            q_set[hit, b] = refined[hit, pick[hit]]
-            found_set[hit, b] = True
-        if np.isnan(held) and previous is None:
+        starts = _starts(context["all"], self.free_joint, held, limits, given)
+        refined, codes = self._polish(chain, targets, starts, limits)
+        _assign(q_set, found_set, np.arange(len(targets)), refined, codes, None)
+        if np.isnan(held):
             # a pose reachable only between two samples: the numeric search of the free set
             rows = np.flatnonzero(~found.any(axis=1))
             if len(rows):
@@ -201,6 +204,41 @@ class HeldWristIK(NumericIK):
                 self._fill(chain, targets[rows], limits, q_rows, found_rows, s, None)
                 q_set[rows], found_set[rows] = q_rows, found_rows
         return True
+
+    def _polish(
+        self, chain: Chain, targets: FloatArray, starts: FloatArray, limits: FloatArray
+    ) -> tuple[FloatArray, NDArray[np.int64]]:
+        """The starts (T, S, 7) refined on the chain, and each one's branch (-1: not converged)."""
+        refined, ok = solve_from_starts(chain, targets, starts, limits, POLISH_ITERATIONS)
+        codes = np.full(ok.shape, -1)
+        codes[ok] = self.branches.code(chain, refined[ok])
+        return refined, codes
+
+
+def _assign(
+    q: FloatArray,
+    found: NDArray[np.bool_],
+    rows: NDArray[np.intp],
+    refined: FloatArray,
+    codes: NDArray[np.int64],
+    previous: FloatArray | None,
+) -> None:
+    """Into q (T, b, n) and ``found`` (T, b), for ``rows`` (R,) and each branch not found yet: the
+    first of the solutions ``refined`` (R, S, n) on it (``codes`` (R, S)) or, given the previous
+    point's solutions (R, b, n), the one nearest the branch's previous solution (and none where
+    the branch had none)."""
+    for b in range(q.shape[1]):
+        on_branch = codes == b
+        if previous is None:
+            pick = np.argmax(on_branch, axis=1)
+        else:
+            step = np.abs(refined - previous[:, b, None]).sum(axis=-1)
+            pick = np.argmin(np.where(on_branch, step, np.inf), axis=1)
+        hit = on_branch.any(axis=1) & ~found[rows, b]
+        if previous is not None:
+            hit &= np.all(np.isfinite(previous[:, b]), axis=-1)
+        q[rows[hit], b] = refined[hit, pick[hit]]
+        found[rows[hit], b] = True
 
 
 def _starts(
