@@ -41,7 +41,8 @@ from baseplace.model.ik_held_wrist import HeldWristIK
 from baseplace.model.ik_numeric import NumericIK
 from baseplace.model.ik_recognise import recognise_closed_form
 
-#: Arms of example-robot-data solved numerically: (URDF, tip link), six of the IK suite's
+#: Arms of example-robot-data without a six-joint closed form: (URDF, tip link), six of the IK
+#: suite's
 NUMERIC_ARMS = {
     "so100 (5 joints)": ("so_arm_description/urdf/so100.urdf", None),
     "z1 (6)": ("z1_description/urdf/z1.urdf", "link06"),
@@ -65,7 +66,7 @@ def numeric(poses: int, repeat: int) -> None:
     """Time per pose and solved share of the numeric IK on :data:`NUMERIC_ARMS`; for an arm that
     gets the swept joint-7 closed form (:class:`~baseplace.model.ik_held_wrist.HeldWristIK`),
     the numeric solver beside it, the two alternating run by run."""
-    print(f"\nnumeric IK, {poses} reachable poses each, every configuration")
+    print(f"\nIK without a six-joint closed form, {poses} reachable poses each, every configuration")
     print(f"{'arm':<18}{'solver':<13}{'configurations':>15}{'ms/pose':>10}{'solved':>9}{'found':>8}")
     for name, (relative, tip) in NUMERIC_ARMS.items():
         with warnings.catch_warnings():

@@ -15,13 +15,14 @@ import warnings
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import PinUrdf, example_robot_data
+from helpers import PinUrdf, example_robot_data, pinocchio_model
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from baseplace import RobotModel
 from baseplace.io.urdf import RobotFileWarning, load_urdf
+from baseplace.kernels.chain import replace_arrays
 from baseplace.kernels.ik_held_wrist import subproblem_1, subproblem_2, subproblem_3, sweep_held_wrist
 from baseplace.kernels.spatial import homogeneous, rigid_inverse
 from baseplace.model.ik_held_wrist import HeldWristIK, recognise_held_wrist, shoulder_wrist
@@ -147,6 +148,55 @@ def test_the_closed_form_has_the_configuration_a_pose_was_made_from(name: str) -
         assert ok.sum(axis=1).mean() > 4  # several branches for most poses
 
 
+def test_joint_offsets_and_an_unlimited_joint_7() -> None:
+    """The Panda's chain with random joint offsets (another zero for every joint) and with joint 7
+    unlimited (swept over one closed turn): every solution reaches its pose by Pinocchio's
+    kinematics of that chain, the closed form has the configuration each pose was made from,
+    and nearly every pose is solved."""
+    robot, _ = _arm("panda")
+    rng = np.random.default_rng(5)
+    chain = replace_arrays(robot.chain, joint_offset=rng.uniform(-1.0, 1.0, 7))
+    limits = robot.position_limits.copy()
+    limits[6] = (-np.inf, np.inf)
+    solver = recognise_held_wrist(chain, limits)
+    assert isinstance(solver, HeldWristIK)
+    model = pinocchio_model(chain)
+    data = model.createData()
+    tool = pin.SE3(np.array(chain.tool_rotation), np.array(chain.tool_translation))
+
+    def pose(q: np.ndarray) -> np.ndarray:
+        pin.forwardKinematics(model, data, q + chain.joint_offset)
+        return (data.oMi[7] * tool).homogeneous
+
+    q_true = rng.uniform(np.maximum(limits[:, 0], -np.pi), np.minimum(limits[:, 1], np.pi), size=(100, 7))
+    poses = np.array([pose(q) for q in q_true])
+    g = shoulder_wrist(chain)
+    assert g is not None
+    flanges = poses @ rigid_inverse(homogeneous(chain.tool_rotation, chain.tool_translation))
+    swept = sweep_held_wrist(
+        flanges, q_true[:, 6:], chain.joint_offset, g.axes, g.points, g.home, g.shoulder, g.wrist
+    )
+    miss = np.abs(np.angle(np.exp(1j * (swept[:, 0] - q_true[:, None])))).max(axis=-1)
+    assert np.all(np.nanmin(miss, axis=1) < 1e-9)
+    q, reason = solver.solve(chain, poses)
+    found = reason == 0
+    assert found.any(axis=1).mean() >= 0.99
+    reached = np.array([pose(x) for x in q[found]])
+    assert np.abs(reached - np.broadcast_to(poses[:, None], (*found.shape, 4, 4))[found]).max() < 1e-9
+    assert np.all((q[found] >= limits[:, 0]) & (q[found] <= limits[:, 1]))
+
+
+def test_subproblems_without_a_solution_say_so() -> None:
+    """No turn reaches a distance beyond the circle's reach (subproblem 3), and two turns about
+    axes 10 degrees apart keep a point on joint 1's axis within 20 degrees of it (subproblem 2)."""
+    z, origin = np.array([0.0, 0.0, 1.0]), np.zeros(3)
+    count, *_ = subproblem_3(z, origin, np.array([1.0, 0.0, 0.0]), np.array([3.0, 0.0, 0.0]), 5.0)
+    assert count == 0
+    tilted = np.array([np.sin(np.radians(10)), 0.0, np.cos(np.radians(10))])
+    count, *_ = subproblem_2(z, tilted, origin, z, np.array([1.0, 0.0, 0.0]))
+    assert count == 0
+
+
 def test_only_the_meeting_axes_are_recognised() -> None:
     """The Panda with joint 3's placement moved 1 mm sideways no longer has a spherical
     shoulder; moved 1e-7 m it still has one within the tolerance (and polishing absorbs it)."""
@@ -163,9 +213,10 @@ def test_only_the_meeting_axes_are_recognised() -> None:
 
 @pytest.mark.parametrize("name", ARMS)
 def test_the_sweep_finds_what_the_numeric_search_finds(name: str) -> None:
-    """As many configurations as the numeric solver (another algorithm) on the same random
-    reachable poses, most of them the same (target, configuration) pairs: without the starts at
-    the ends of a slot's solutions the sweep missed 30-56% of them."""
+    """More configurations than the numeric solver (another algorithm) on the same random
+    reachable poses, and nearly all of those it finds (here 1.28x and 95% on the Panda, 1.19x and
+    97% on the xArm7): without the starts at the ends of a slot's solutions the sweep missed
+    30-56% of them, and without the neighbouring held angle's seeds 1-2% more."""
     robot, reference = _arm(name)
     low, high = robot.position_limits.T
     q_true = np.random.default_rng(11).uniform(np.maximum(low, -np.pi), np.minimum(high, np.pi), (200, 7))
@@ -174,8 +225,8 @@ def test_the_sweep_finds_what_the_numeric_search_finds(name: str) -> None:
     _, by_numeric = numeric.solve(robot.chain, poses)
     _, by_sweep = robot.ik.solve(robot.chain, poses)
     numeric_found, sweep_found = by_numeric == 0, by_sweep == 0
-    assert sweep_found.sum() >= 0.95 * numeric_found.sum()
-    assert (sweep_found & numeric_found).sum() >= 0.85 * numeric_found.sum()
+    assert sweep_found.sum() >= 1.1 * numeric_found.sum()
+    assert (sweep_found & numeric_found).sum() >= 0.93 * numeric_found.sum()
     assert sweep_found.any(axis=1).mean() >= 0.995
 
 

@@ -23,6 +23,12 @@ def clip_unit(x: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
+def wrap(angle: float) -> float:
+    """``(angle + pi) % (2 pi) - pi``: numba's remainder of floats is Python's and numpy's (floored)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@numba.njit(cache=True, nogil=True)
 def dh_transform(theta: float, d: float, a: float, alpha: float, out: FloatArray) -> None:
     """Standard DH transform ``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` into ``out`` (4, 4)."""
     ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)

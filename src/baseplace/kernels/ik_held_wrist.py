@@ -30,11 +30,13 @@ from numpy.typing import NDArray
 
 from .chain import FloatArray
 from .compiled import serial_and_parallel, spread
+from .frames import clip_unit, product, rigid_inverse, wrap
 
-#: Poses below which the solver runs on one thread.
-PARALLEL_POSES = 2048
-_SLACK = 1e-4  # a square root's argument this far below 0 counts as 0: a target at a boundary, or axes
-# that meet only to a micrometre (the polish on the chain then decides)
+#: Closed-form solves (poses times joint-7 angles) below which a sweep runs on one thread.
+PARALLEL_SOLVES = 2048
+#: A square root's argument this far below 0 (relative to the squares it is made of) counts as 0:
+#: a target at a boundary, or axes that meet only to a micrometre (the polish on the chain decides).
+_SLACK = 1e-4
 
 
 # 3-vectors are tuples inside the kernel (no heap allocations: this runs a few million times)
@@ -61,7 +63,7 @@ def _square_to(axis, v):  # type: ignore[no-untyped-def]
 
 
 @numba.njit(cache=True, nogil=True)
-def turn(axis: FloatArray, point: FloatArray, angle: float, out: FloatArray) -> None:
+def _turn(axis: FloatArray, point: FloatArray, angle: float, out: FloatArray) -> None:
     """The rigid turn (4, 4) by ``angle`` about the line through ``point`` along unit ``axis``."""
     c, s = math.cos(angle), math.sin(angle)
     v = 1.0 - c
@@ -85,27 +87,22 @@ def _apply(t, p):  # type: ignore[no-untyped-def]
 
 
 @numba.njit(cache=True, nogil=True)
-def _times(a: FloatArray, b: FloatArray, out: FloatArray) -> None:
-    """``out = a b`` for rigid transforms (4, 4); ``out`` may not be ``a`` or ``b``."""
-    for i in range(3):
-        for j in range(4):
-            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
-        out[i, 3] += a[i, 3]
-    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _invert(t: FloatArray, out: FloatArray) -> None:
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = t[j, i]
-        out[i, 3] = -(t[0, i] * t[0, 3] + t[1, i] * t[1, 3] + t[2, i] * t[2, 3])
-    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
-
-
-@numba.njit(cache=True, nogil=True)
 def subproblem_1(axis, point, p, q) -> float:  # type: ignore[no-untyped-def]
-    """The angle that turns ``p`` onto ``q`` about the line (``point``, ``axis``)."""
+    """Paden–Kahan subproblem 1: the angle that turns ``p`` onto ``q`` about a line.
+
+    Parameters
+    ----------
+    axis : ndarray or tuple, shape (3,)
+        The line's unit direction.
+    point, p, q : ndarray or tuple, shape (3,)
+        A point on the line, and the two points [m] (at the same distance from the line and the
+        same height along it, or the angle is the one that best aligns their projections).
+
+    Returns
+    -------
+    float
+        The angle [rad], in [-pi, pi].
+    """
     u = _square_to(axis, _sub(p, point))
     v = _square_to(axis, _sub(q, point))
     return math.atan2(_dot(axis, _cross(u, v)), _dot(u, v))
@@ -125,14 +122,28 @@ def _through(axis_1, axis_2, point, p, q, alpha, beta, gamma, n):  # type: ignor
 
 @numba.njit(cache=True, nogil=True)
 def subproblem_2(axis_1, axis_2, point, p, q):  # type: ignore[no-untyped-def]
-    """Angles ``(a1, a2)`` with ``e1(a1) e2(a2) p = q`` for two axes meeting at ``point``: how
-    many (0, 1 or 2), then the first pair and the second."""
+    """Paden–Kahan subproblem 2: turns ``a1``, ``a2`` about two lines meeting at ``point`` with
+    ``e1(a1) e2(a2) p = q``.
+
+    Parameters
+    ----------
+    axis_1, axis_2 : ndarray or tuple, shape (3,)
+        The unit directions, not parallel (turned about ``axis_2`` first).
+    point, p, q : ndarray or tuple, shape (3,)
+        Where the lines meet, and the two points [m] (equally far from ``point``).
+
+    Returns
+    -------
+    tuple
+        ``(count, a1, a2, b1, b2)``: how many solutions (0, 1 or 2), then the two pairs [rad]
+        (equal when there is one).
+    """
     u, v, n = _sub(p, point), _sub(q, point), _cross(axis_1, axis_2)
     cosine = _dot(axis_1, axis_2)
     alpha = (cosine * _dot(axis_2, u) - _dot(axis_1, v)) / (cosine * cosine - 1.0)
     beta = (cosine * _dot(axis_1, v) - _dot(axis_2, u)) / (cosine * cosine - 1.0)
     square = (_dot(u, u) - alpha * alpha - beta * beta - 2.0 * alpha * beta * cosine) / _dot(n, n)
-    if square < -_SLACK * max(_dot(u, u), 1.0):
+    if square < -_SLACK * _dot(u, u) / _dot(n, n):
         return 0, 0.0, 0.0, 0.0, 0.0
     gamma = math.sqrt(max(square, 0.0))
     first_1, first_2 = _through(axis_1, axis_2, point, p, q, alpha, beta, gamma, n)
@@ -142,8 +153,23 @@ def subproblem_2(axis_1, axis_2, point, p, q):  # type: ignore[no-untyped-def]
 
 @numba.njit(cache=True, nogil=True)
 def subproblem_3(axis, point, p, q, distance):  # type: ignore[no-untyped-def]
-    """Angles that turn ``p`` about the line (``point``, ``axis``) to ``distance`` from ``q``: how
-    many (0, 1 or 2), then the two."""
+    """Paden–Kahan subproblem 3: the angles that turn ``p`` about a line to ``distance`` from
+    ``q``.
+
+    Parameters
+    ----------
+    axis : ndarray or tuple, shape (3,)
+        The line's unit direction.
+    point, p, q : ndarray or tuple, shape (3,)
+        A point on the line, and the two points [m].
+    distance : float
+        [m]
+
+    Returns
+    -------
+    tuple
+        ``(count, a, b)``: how many solutions (0, 1 or 2), then the two angles [rad].
+    """
     u = _square_to(axis, _sub(p, point))
     v = _square_to(axis, _sub(q, point))
     along = _dot(axis, _sub(p, q))
@@ -154,13 +180,13 @@ def subproblem_3(axis, point, p, q, distance):  # type: ignore[no-untyped-def]
     cosine = (nu * nu + nv * nv - flat_square) / (2.0 * nu * nv)
     if abs(cosine) > 1.0 + _SLACK:
         return 0, 0.0, 0.0
-    half = math.acos(min(1.0, max(-1.0, cosine)))
+    half = math.acos(clip_unit(cosine))
     middle = math.atan2(_dot(axis, _cross(u, v)), _dot(u, v))
     return (1 if half == 0.0 else 2), middle + half, middle - half
 
 
 @numba.njit(cache=True, nogil=True)
-def held_wrist_one(
+def _held_wrist_one(
     flange: FloatArray,
     held: float,
     axes: FloatArray,
@@ -179,11 +205,11 @@ def held_wrist_one(
     theta[:] = np.nan
     ok[:] = False
     g, step, e4, e5, e6, rest = work[0], work[1], work[2], work[3], work[4], work[5]
-    _invert(home, e5)
-    _times(flange, e5, step)
-    turn(axes[6], points[6], -held, e5)
-    _times(step, e5, g)  # e1 ... e6
-    _invert(g, rest)
+    rigid_inverse(home, e5)
+    product(flange, e5, step)
+    _turn(axes[6], points[6], -held, e5)
+    product(step, e5, g)  # e1 ... e6
+    rigid_inverse(g, rest)
     seen_shoulder = _apply(rest, shoulder)  # e6^-1 e5^-1 e4^-1 S
     moved_wrist = _sub(_apply(g, wrist), shoulder)
     reach = math.sqrt(_dot(moved_wrist, moved_wrist))
@@ -191,38 +217,33 @@ def held_wrist_one(
     n_elbows, elbow_0, elbow_1 = subproblem_3(axes[3], points[3], wrist, shoulder, reach)
     for a in range(n_elbows):
         elbow = elbow_0 if a == 0 else elbow_1
-        turn(axes[3], points[3], -elbow, e4)
+        _turn(axes[3], points[3], -elbow, e4)
         undone = _apply(e4, shoulder)  # e4^-1 S
         n_wrists, w5_0, w6_0, w5_1, w6_1 = subproblem_2(axes[4], axes[5], wrist, seen_shoulder, undone)
-        turn(axes[3], points[3], elbow, e4)
+        _turn(axes[3], points[3], elbow, e4)
         for b in range(n_wrists):
             w5, w6 = (w5_0, w6_0) if b == 0 else (w5_1, w6_1)
-            turn(axes[4], wrist, w5, e5)
-            turn(axes[5], wrist, w6, e6)
-            _times(e4, e5, step)
-            _times(step, e6, rest)  # e4 e5 e6
-            _invert(rest, step)
-            _times(g, step, rest)  # e1 e2 e3: a turn about the shoulder point
+            _turn(axes[4], wrist, w5, e5)
+            _turn(axes[5], wrist, w6, e6)
+            product(e4, e5, step)
+            product(step, e6, rest)  # e4 e5 e6
+            rigid_inverse(rest, step)
+            product(g, step, rest)  # e1 e2 e3: a turn about the shoulder point
             image = _apply(rest, on_axis_3)
             n_shoulders, s1_0, s2_0, s1_1, s2_1 = subproblem_2(axes[0], axes[1], shoulder, on_axis_3, image)
             for c in range(n_shoulders):
                 s1, s2 = (s1_0, s2_0) if c == 0 else (s1_1, s2_1)
                 # e3 = e2^-1 e1^-1 (e1 e2 e3), read off a point away from axis 3
-                turn(axes[1], shoulder, -s2, e5)
-                turn(axes[0], shoulder, -s1, e6)
-                _times(e5, e6, step)
-                _times(step, rest, e6)
+                _turn(axes[1], shoulder, -s2, e5)
+                _turn(axes[0], shoulder, -s1, e6)
+                product(e5, e6, step)
+                product(step, rest, e6)
                 s3 = subproblem_1(axes[2], shoulder, off_axis_3, _apply(e6, off_axis_3))
                 slot = 4 * a + 2 * b + c
                 out = theta[slot]
                 out[0], out[1], out[2], out[3] = s1, s2, s3, elbow
                 out[4], out[5], out[6] = w5, w6, held
                 ok[slot] = True
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _wrapped(angle: float) -> float:
-    return angle - 2.0 * math.pi * math.floor((angle + math.pi) / (2.0 * math.pi))
 
 
 @numba.njit(cache=True, nogil=True)
@@ -244,11 +265,12 @@ def _solve_at(
     """The solutions (8, 7) with joint 7 at ``angle`` in user coordinates (``q = theta -
     offset``, joints 1-6 wrapped into [-pi, pi), joint 7 exactly ``angle``) into ``out``."""
     geometry = (axes, points, home, shoulder, wrist, off_axis_3)
-    held_wrist_one(flange, angle + offset[6], *geometry, work, theta, ok)
+    _held_wrist_one(flange, angle + offset[6], *geometry, work, theta, ok)
     for slot in range(8):
+        valid = ok[slot] and math.isfinite(theta[slot, 0])  # (a NaN pose: nothing)
         for j in range(6):
-            out[slot, j] = _wrapped(theta[slot, j] - offset[j]) if ok[slot] else np.nan
-        out[slot, 6] = angle if ok[slot] and math.isfinite(theta[slot, 0]) else np.nan
+            out[slot, j] = wrap(theta[slot, j] - offset[j]) if valid else np.nan
+        out[slot, 6] = angle if valid else np.nan
 
 
 def _sweep_all(
@@ -343,7 +365,7 @@ def sweep_held_wrist(
     helper = np.eye(3)[int(np.argmin(np.abs(axes[2])))]
     off_axis_3 = shoulder + np.cross(axes[2], helper) / np.linalg.norm(np.cross(axes[2], helper))
     work = len(flanges) * samples.shape[1]
-    kernel = _sweep_parallel if spread(work, PARALLEL_POSES) else _sweep_serial
+    kernel = _sweep_parallel if spread(work, PARALLEL_SOLVES) else _sweep_serial
     kernel(
         flanges,
         samples,
@@ -384,34 +406,58 @@ def gather_starts(
     sweep: FloatArray,
     joint: int,
     held: float,
+    middle: float,
     low: FloatArray,
     high: FloatArray,
     slack: float,
-    jump: float,
     edge: float,
     out: FloatArray,
 ) -> NDArray[np.int64]:
-    """Starts for one set of a redundant arm from a sweep (T, K, 8, n) of solutions along
-    another joint: with ``held`` NaN (that joint free), each slot's solution nearest the middle
-    sample that fits the limits; else where a slot's ``joint`` passes ``held`` between two samples
-    (a sign change of the wrapped miss, no jump over ``jump``), interpolated there with ``joint``
-    at ``held``. Each row of ``out`` (T, S, n) is filled from the front (see :func:`_put_start`);
-    returns how many starts each row got (T,)."""
+    """Starts for one set of a redundant arm from a sweep of its solutions along joint 7.
+
+    Parameters
+    ----------
+    sweep : ndarray, shape (T, K, 8, n)
+        :func:`sweep_held_wrist`'s solutions, joint 7 ascending along axis 1.
+    joint : int
+        The self-motion joint (zero-based).
+    held : float
+        Its held angle [rad]; NaN for the set where it is free.
+    middle : float
+        Joint 7's angle [rad] the free set's starts are taken nearest to.
+    low, high : ndarray, shape (n,)
+        The set's joint ranges [rad].
+    slack : float
+        A start up to this far outside a range [rad] is clipped into it (see :func:`_put_start`).
+    edge : float
+        A slot's last (or first) solution within this of ``held`` [rad] is a start too: the held
+        angle is often crossed between it and where the arm stretches.
+    out : ndarray, shape (T, S, n)
+        Starts, each row filled from the front (at most S).
+
+    Returns
+    -------
+    counts : ndarray of int, shape (T,)
+        The starts each row got. With ``held`` NaN: each slot's solution nearest ``middle``
+        among those that fit the limits. Else: where a slot's ``joint`` passes ``held`` between two samples
+        (a sign change of the wrapped miss that is not a wrap), interpolated there with
+        ``joint`` at ``held``, or a slot's end within ``edge``.
+    """
     n_targets, n_samples, n_slots, n = sweep.shape
     counts = np.zeros(n_targets, dtype=np.int64)
     start = np.empty(n)
-    free = math.isnan(held)
-    middle = n_samples // 2
     for t in range(n_targets):
         filled = 0
-        if free:
+        if math.isnan(held):
             for slot in range(n_slots):
-                for step in range(n_samples):  # outwards from the middle: middle, +1, -1, +2 ...
-                    k = middle + (step + 1) // 2 * (1 if step % 2 else -1)
-                    if 0 <= k < n_samples and filled < out.shape[1]:
-                        if _put_start(sweep[t, k, slot], low, high, slack, out[t, filled]):
-                            filled += 1
-                            break
+                if filled == out.shape[1]:
+                    break
+                best = np.inf
+                for k in range(n_samples):  # the solution nearest the middle that fits
+                    distance = abs(sweep[t, k, slot, 6] - middle)
+                    if distance < best and _put_start(sweep[t, k, slot], low, high, slack, start):
+                        out[t, filled], best = start, distance
+                filled += 1 if best < np.inf else 0
             counts[t] = filled
             continue
         for k in range(n_samples):
@@ -419,21 +465,20 @@ def gather_starts(
                 if filled == out.shape[1]:
                     break
                 a = sweep[t, k, slot]
-                before = _wrapped(a[joint] - held)
+                before = wrap(a[joint] - held)
                 if not math.isfinite(before):
                     continue
                 b = sweep[t, min(k + 1, n_samples - 1), slot]
-                after = _wrapped(b[joint] - held)
+                after = wrap(b[joint] - held)
+                crossing = k < n_samples - 1 and before * after <= 0.0 and abs(before - after) < math.pi
                 ends = k == 0 or not math.isfinite(sweep[t, k - 1, slot, joint])
                 ends |= k == n_samples - 1 or not math.isfinite(after)
-                if ends and abs(before) < edge:
-                    # the slot's solutions end here (the arm stretched): the crossing may lie
-                    # before the end, so the last one is a start, at the held angle
-                    start[:] = a
-                elif k < n_samples - 1 and before * after <= 0.0 and abs(before - after) < jump:
+                if crossing:
                     share = 0.0 if before == after else before / (before - after)
                     for j in range(n):
-                        start[j] = a[j] + share * _wrapped(b[j] - a[j])
+                        start[j] = a[j] + share * wrap(b[j] - a[j])
+                elif ends and abs(before) < edge:
+                    start[:] = a
                 else:
                     continue
                 start[joint] = held

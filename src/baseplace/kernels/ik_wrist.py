@@ -22,14 +22,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .chain import FloatArray
+from .frames import wrap
 
 WRIST_BRANCHES = ("front-up", "front-down", "back-up", "back-down")
-
-
-@numba.njit(cache=True, nogil=True)
-def _wrap(angle: float) -> float:
-    """``(angle + pi) % (2 pi) - pi``: numba's remainder of floats is Python's and numpy's (floored)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @numba.njit(cache=True, nogil=True)
@@ -64,7 +59,7 @@ def _wrist_points(
             q2 = math.atan2(height, r) - math.atan2(-b, a)  # (r, h) is (a, -b) rotated by q2
             reach[i, branch] = reachable
             for j, angle in enumerate((q1, q2, q3)):
-                out[i, branch, j] = _wrap(angle) if reachable else np.nan
+                out[i, branch, j] = wrap(angle) if reachable else np.nan
 
 
 def wrist_point_ik(

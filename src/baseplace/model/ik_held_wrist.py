@@ -8,15 +8,16 @@ follow a cycle whose poses differ in yaw. So the self-motion stays joint 3, as o
 arm (:mod:`baseplace.model.ik_numeric`, same labels), and the closed form is a way to find its
 solutions:
 
-1. every target is solved in closed form at :data:`SWEEP_SAMPLES` joint-7 angles across its range,
-   and at :data:`END_SAMPLES` more inside each of the first :data:`END_INTERVALS` intervals where
-   a slot's solutions begin or end (where the arm stretches and two slots merge: a held angle is
-   often crossed just before);
-2. a held joint-3 angle's starts are where one of the eight solution slots passes it between two
-   samples (interpolated there), or ends within 0.5 rad of it;
+1. every target is solved in closed form at :data:`SWEEP_SAMPLES` joint-7 angles across its range
+   (across one turn, closed, when the range spans one), and at :data:`END_SAMPLES` more inside
+   each of the first :data:`END_INTERVALS` intervals where a slot's solutions begin or end (where
+   the arm stretches and two slots merge: a held angle is often crossed just before);
+2. a held joint-3 angle starts from its neighbouring held angle's solutions (as in the numeric
+   solver), then where one of the eight solution slots passes it between two samples
+   (interpolated there), or ends within 0.5 rad of it;
 3. the set with joint 3 free starts from each branch's solution in the first held set that has
-   one, then from each slot's solution nearest the middle of joint 7's range; the numeric search
-   runs only for a target none of these serves;
+   one, then from each slot's solution nearest the middle of joint 7's range among those inside
+   the limits; the numeric search runs only for a target none of these serves;
 4. every start is polished by :data:`POLISH_ITERATIONS` Levenberg–Marquardt steps on the chain
    itself, inside the set's limits, and kept if it reaches the numeric solver's tolerance
    (:data:`~baseplace.kernels.ik_levenberg.TOLERANCE`); each branch takes its first solution in
@@ -26,9 +27,9 @@ With ``near`` (the previous point of a move) each configuration is continued fro
 solution, as by the numeric solver; only one that loses its branch there is searched for along a
 sweep of its target, and takes the solution on its branch nearest its previous one.
 
-On 400 random reachable poses the sweep found 27% (Panda) and 15% (xArm7) more configurations
-than the numeric search, and 92–94% of those the numeric search found
-(``tests/test_ik_held_wrist.py`` checks it; ``benchmarks/bench_ik.py`` times both).
+On 1,000 random reachable poses (``benchmarks/bench_ik.py``) the sweep finds about a quarter
+(Panda) and a sixth (xArm7) more configurations than the numeric search, and 94–97% of those the
+numeric search finds (``tests/test_ik_held_wrist.py`` checks both on 200 poses).
 
 Recognition: seven revolute joints whose axes 1–3 pass within :data:`MEETING_TOLERANCE` times the
 arm's size of one point and axes 5 and 6 of another, axes 1 and 2, 2 and 3, and 5 and 6 not
@@ -64,8 +65,9 @@ END_INTERVALS = 4
 END_SAMPLES = 3
 _PARALLEL = 1e-3  # |sin| of the angle between two axes below this: parallel
 _SWEPT = 6  # joint 7
-_JUMP = np.pi  # [rad] a change of the wrapped miss this large is a wrap, not a crossing
 _EDGE = 0.5  # [rad] a slot's last solution this near the held angle is a start
+#: Starts a target gets from the sweep in one set, at most (about 2-7 are used).
+MAX_SWEEP_STARTS = 32
 _START_SLACK = 0.1  # [rad] an interpolated start this far outside a range is clipped into it
 
 
@@ -116,7 +118,13 @@ def shoulder_wrist(chain: Chain, tolerance: float = MEETING_TOLERANCE) -> Should
 @dataclass(frozen=True, eq=False)
 class HeldWristIK(NumericIK):
     """:class:`~baseplace.model.ik_numeric.NumericIK` whose sets are solved by sweeping the
-    closed form along joint 7 (see the module docstring); build it with :meth:`for_chain`."""
+    closed form along joint 7 (see the module docstring); build it with :meth:`for_chain`.
+
+    Of the numeric solver's options only ``retry_iterations`` (a move's continuation) is used
+    outside its fallback; ``n_starts``, ``retry_starts``, ``table_starts``, ``max_iterations``
+    and ``seed`` apply to the numeric search of a pose the sweep does not serve, and
+    ``held_starts``, ``held_per_branch`` to none.
+    """
 
     # the geometry of each chain solved (keyed by its joint placements), found on first use
     _geometry: dict[bytes, ShoulderWrist | None] = field(
@@ -129,7 +137,7 @@ class HeldWristIK(NumericIK):
     def _geometry_of(self, chain: Chain) -> ShoulderWrist:
         key = b"".join(
             np.ascontiguousarray(a).tobytes()
-            for a in (chain.joint_offset, chain.joint_rotation, chain.joint_translation)
+            for a in (chain.joint_type, chain.joint_offset, chain.joint_rotation, chain.joint_translation)
         )
         if key not in self._geometry:
             self._geometry[key] = shoulder_wrist(chain)
@@ -143,19 +151,27 @@ class HeldWristIK(NumericIK):
         # the configurations that lose their branch need one, each set its own few rows)
         return {}
 
+    def _samples(self) -> FloatArray:
+        """Joint 7's sweep angles (K,) [rad]: :data:`SWEEP_SAMPLES` across its range, or across
+        one turn and back to the first (so that the sweep closes) when the range spans a turn."""
+        low, high = float(self.limits[_SWEPT, 0]), float(self.limits[_SWEPT, 1])
+        if not np.isfinite(low):
+            low = -np.pi if not np.isfinite(high) else high - 2 * np.pi
+        if high - low < 2 * np.pi:
+            return np.linspace(low, high, SWEEP_SAMPLES)
+        return np.asarray(low + 2 * np.pi * np.arange(SWEEP_SAMPLES + 1) / SWEEP_SAMPLES, dtype=float)
+
     def _sweep(self, chain: Chain, targets: FloatArray) -> FloatArray:
-        """Every closed-form solution (T, K, 8, 7) at the :data:`SWEEP_SAMPLES` joint-7 angles
-        and, where a slot's solutions begin or end between two of them, at
-        :data:`END_SAMPLES` more in between (joint 7 ascending; NaN where a slot has none)."""
-        low, high = self.limits[_SWEPT]
-        if not (np.isfinite(low) and np.isfinite(high)):
-            low, high = -np.pi, np.pi * (1 - 2 / SWEEP_SAMPLES)
-        samples = np.broadcast_to(np.linspace(low, high, SWEEP_SAMPLES), (len(targets), SWEEP_SAMPLES))
+        """Every closed-form solution (T, K, 8, 7) at :meth:`_samples` and, where a slot's
+        solutions begin or end between two of them, at :data:`END_SAMPLES` more in between
+        (joint 7 ascending; NaN where a slot has none)."""
+        samples = self._samples()
         g = self._geometry_of(chain)
         tool = homogeneous(chain.tool_rotation, chain.tool_translation)
         geometry = (g.axes, g.points, g.home, g.shoulder, g.wrist)
         flanges = targets @ rigid_inverse(tool)
-        return sweep_held_wrist(flanges, samples, chain.joint_offset, *geometry, END_INTERVALS, END_SAMPLES)
+        rows = np.broadcast_to(samples, (len(targets), len(samples)))
+        return sweep_held_wrist(flanges, rows, chain.joint_offset, *geometry, END_INTERVALS, END_SAMPLES)
 
     def _solve_set(
         self,
@@ -179,21 +195,17 @@ class HeldWristIK(NumericIK):
             self._continue(chain, targets, limits, previous, q_set, found_set)
             lost = np.flatnonzero((had & ~found_set).any(axis=1))
             if len(lost):
-                sweep = self._sweep(chain, targets[lost])
-                starts = _starts(sweep, self.free_joint, held, limits, previous[lost])
+                starts = self._sweep_starts(self._sweep(chain, targets[lost]), held, limits, None)
                 refined, codes = self._polish(chain, targets[lost], starts, limits)
                 _assign(q_set, found_set, lost, refined, codes, previous[lost])
             found_set &= had
             return True
         if "all" not in context:
             context["all"] = self._sweep(chain, targets)
-        given = None
-        if np.isnan(held) and s > 0:
-            # the joint left free: each branch's solution of the first held set that has one
-            held_sets = q[:, : s * n_branches].reshape(len(q), s, n_branches, -1)
-            first_set = np.argmax(np.isfinite(held_sets[..., 0]), axis=1)  # (T, b)
-            given = np.take_along_axis(held_sets, first_set[:, None, :, None], axis=1)[:, 0]
-        starts = _starts(context["all"], self.free_joint, held, limits, given)
+        # a held angle continues its neighbour's solutions; the free joint starts from the held
+        # sets' (as in the numeric solver), then from the sweep
+        seeds = None if s == 0 else self._seeds(q, s, n_branches)
+        starts = self._sweep_starts(context["all"], held, limits, seeds)
         refined, codes = self._polish(chain, targets, starts, limits)
         _assign(q_set, found_set, np.arange(len(targets)), refined, codes, None)
         if np.isnan(held):
@@ -204,6 +216,25 @@ class HeldWristIK(NumericIK):
                 self._fill(chain, targets[rows], limits, q_rows, found_rows, s, None)
                 q_set[rows], found_set[rows] = q_rows, found_rows
         return True
+
+    def _sweep_starts(
+        self, sweep: FloatArray, held: float, limits: FloatArray, seeds: FloatArray | None
+    ) -> FloatArray:
+        """A set's starts (T, S, 7): ``seeds`` (T, b, 7) first when given, then at most
+        :data:`MAX_SWEEP_STARTS` of :func:`~baseplace.kernels.ik_held_wrist.gather_starts`',
+        inside ``limits``."""
+        assert self.free_joint is not None
+        first = 0 if seeds is None else seeds.shape[1]
+        out = np.full((len(sweep), first + MAX_SWEEP_STARTS, sweep.shape[-1]), np.nan)
+        low, high = np.ascontiguousarray(limits[:, 0]), np.ascontiguousarray(limits[:, 1])
+        if seeds is not None:
+            out[:, :first] = np.clip(seeds, low, high)
+        samples = self._samples()
+        middle = 0.5 * (samples[0] + samples[-1])
+        args = (self.free_joint, held, middle, low, high, _START_SLACK, _EDGE)
+        counts = gather_starts(sweep, *args, out[:, first:])
+        width = first + max(int(counts.max(initial=0)), 1)
+        return np.ascontiguousarray(out[:, :width])
 
     def _polish(
         self, chain: Chain, targets: FloatArray, starts: FloatArray, limits: FloatArray
@@ -239,24 +270,6 @@ def _assign(
             hit &= np.all(np.isfinite(previous[:, b]), axis=-1)
         q[rows[hit], b] = refined[hit, pick[hit]]
         found[rows[hit], b] = True
-
-
-def _starts(
-    sweep: FloatArray, joint: int | None, held: float, limits: FloatArray, given: FloatArray | None
-) -> FloatArray:
-    """A set's starts (T, S, 7): ``given`` ones (T, b, 7) first (the held sets' solutions, for
-    the set with the joint free), then those of
-    :func:`~baseplace.kernels.ik_held_wrist.gather_starts`, inside ``limits``."""
-    assert joint is not None
-    n_targets, n_samples, n_slots, n = sweep.shape
-    first = 0 if given is None else given.shape[1]
-    out = np.full((n_targets, first + n_samples * n_slots, n), np.nan)
-    low, high = np.ascontiguousarray(limits[:, 0]), np.ascontiguousarray(limits[:, 1])
-    if given is not None:
-        out[:, :first] = np.clip(given, low, high)
-    counts = gather_starts(sweep, joint, held, low, high, _START_SLACK, _JUMP, _EDGE, out[:, first:])
-    width = first + max(int(counts.max(initial=0)), 1)
-    return np.ascontiguousarray(out[:, :width])
 
 
 def recognise_held_wrist(chain: Chain, limits: FloatArray, **options: Any) -> HeldWristIK | None:

@@ -53,7 +53,7 @@ _CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
 _TABLE_SALT = 1000  # seeds the tables' draws apart from the random starts'
 
 
-def held_angles(limits: FloatArray) -> tuple[float, ...]:
+def _held_angles(limits: FloatArray) -> tuple[float, ...]:
     """The self-motion joint's held angles [rad] for its range ``[low, high]``: the
     :data:`SELF_MOTION_SAMPLES`, then NaN (the joint free, for a pose no held angle reaches)."""
     low, high = limits
@@ -194,7 +194,7 @@ class NumericIK:
         values: tuple[float, ...] = ()
         if n == 7 and chain.joint_type[2] == REVOLUTE:
             free = 2
-            values = held_angles(limits[free])
+            values = _held_angles(limits[free])
         joints = tuple(j for j in range(n) if j != free)
         return cls(limits, Branches.of(chain, joints), free, values, **options)
 
@@ -341,7 +341,8 @@ class NumericIK:
         return q.reshape(*batch, k, n), reason.reshape(*batch, k)
 
     def _prepare(self, chain: Chain, targets: FloatArray) -> Any:
-        """What :meth:`_solve_set` needs of a batch of targets (T, 4, 4), computed once."""
+        """What :meth:`_solve_set` shares between the sets of one batch of targets (T, 4, 4)
+        (nothing here; a subclass may fill it as its sets need)."""
         return None
 
     def _solve_set(

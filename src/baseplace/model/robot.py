@@ -140,7 +140,7 @@ class RobotModel:
             raise ValueError(
                 f"{self.name}: collision geometry names {len(self.collision.body_names)} bodies, not {n + 1}"
             )
-        if self.ik is None:  # the built-ins' closed form if the geometry has one, else numeric
+        if self.ik is None:  # a closed form if the geometry has one (swept on 7 joints), else numeric
             solver = (
                 recognise_closed_form(self.chain)
                 or recognise_held_wrist(self.chain, self.position_limits)
