@@ -32,6 +32,10 @@ from .chain import FloatArray
 from .compiled import serial_and_parallel, spread
 from .frames import clip_unit, product, rigid_inverse, wrap
 
+#: The chain's geometry as the compiled functions take it: joint axes and points on them (7, 3),
+#: the inverse of the last body's pose at the kinematic zero (4, 4), the shoulder and wrist points
+#: and a point off axis 3 square to it through the shoulder (3,), all at the kinematic zero.
+Geometry = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 #: Closed-form solves (poses times joint-7 angles) below which a sweep runs on one thread.
 PARALLEL_SOLVES = 2048
 #: A square root's argument this far below 0 (relative to the squares it is made of) counts as 0:
@@ -189,12 +193,7 @@ def subproblem_3(axis, point, p, q, distance):  # type: ignore[no-untyped-def]
 def _held_wrist_one(
     flange: FloatArray,
     held: float,
-    axes: FloatArray,
-    points: FloatArray,
-    home: FloatArray,
-    shoulder: FloatArray,
-    wrist: FloatArray,
-    off_axis_3: FloatArray,
+    geometry: Geometry,
     work: FloatArray,
     theta: FloatArray,
     ok: NDArray[np.bool_],
@@ -202,11 +201,11 @@ def _held_wrist_one(
     """The (up to) eight solutions of one flange pose (4, 4) with joint 7 at kinematic angle
     ``held``: kinematic angles into ``theta`` (8, 7), whether the subproblems gave each slot one
     into ``ok`` (8,); ``work`` is (6, 4, 4) scratch."""
+    axes, points, inverse_home, shoulder, wrist, off_axis_3 = geometry
     theta[:] = np.nan
     ok[:] = False
     g, step, e4, e5, e6, rest = work[0], work[1], work[2], work[3], work[4], work[5]
-    rigid_inverse(home, e5)
-    product(flange, e5, step)
+    product(flange, inverse_home, step)
     _turn(axes[6], points[6], -held, e5)
     product(step, e5, g)  # e1 ... e6
     rigid_inverse(g, rest)
@@ -251,12 +250,7 @@ def _solve_at(
     flange: FloatArray,
     angle: float,
     offset: FloatArray,
-    axes: FloatArray,
-    points: FloatArray,
-    home: FloatArray,
-    shoulder: FloatArray,
-    wrist: FloatArray,
-    off_axis_3: FloatArray,
+    geometry: Geometry,
     work: FloatArray,
     theta: FloatArray,
     ok: NDArray[np.bool_],
@@ -264,8 +258,7 @@ def _solve_at(
 ) -> None:
     """The solutions (8, 7) with joint 7 at ``angle`` in user coordinates (``q = theta -
     offset``, joints 1-6 wrapped into [-pi, pi), joint 7 exactly ``angle``) into ``out``."""
-    geometry = (axes, points, home, shoulder, wrist, off_axis_3)
-    _held_wrist_one(flange, angle + offset[6], *geometry, work, theta, ok)
+    _held_wrist_one(flange, angle + offset[6], geometry, work, theta, ok)
     for slot in range(8):
         valid = ok[slot] and math.isfinite(theta[slot, 0])  # (a NaN pose: nothing)
         for j in range(6):
@@ -277,12 +270,7 @@ def _sweep_all(
     flanges: FloatArray,
     samples: FloatArray,
     offset: FloatArray,
-    axes: FloatArray,
-    points: FloatArray,
-    home: FloatArray,
-    shoulder: FloatArray,
-    wrist: FloatArray,
-    off_axis_3: FloatArray,
+    geometry: Geometry,
     end_intervals: int,
     end_samples: int,
     out: FloatArray,
@@ -292,9 +280,8 @@ def _sweep_all(
     for i in numba.prange(flanges.shape[0]):
         work, theta, ok = np.empty((6, 4, 4)), np.empty((8, 7)), np.empty(8, dtype=np.bool_)
         base = np.empty((n_samples, 8, 7))
-        geometry = (axes, points, home, shoulder, wrist, off_axis_3)
         for k in range(n_samples):
-            _solve_at(flanges[i], samples[i, k], offset, *geometry, work, theta, ok, base[k])
+            _solve_at(flanges[i], samples[i, k], offset, geometry, work, theta, ok, base[k])
         row, refined = 0, 0
         for k in range(n_samples):
             out[i, row] = base[k]
@@ -310,7 +297,7 @@ def _sweep_all(
             for m in range(1, end_samples + 1):
                 share = m / (end_samples + 1)
                 angle = samples[i, k] + share * (samples[i, k + 1] - samples[i, k])
-                _solve_at(flanges[i], angle, offset, *geometry, work, theta, ok, out[i, row])
+                _solve_at(flanges[i], angle, offset, geometry, work, theta, ok, out[i, row])
                 row += 1
         out[i, row:] = np.nan
 
@@ -366,20 +353,11 @@ def sweep_held_wrist(
     off_axis_3 = shoulder + np.cross(axes[2], helper) / np.linalg.norm(np.cross(axes[2], helper))
     work = len(flanges) * samples.shape[1]
     kernel = _sweep_parallel if spread(work, PARALLEL_SOLVES) else _sweep_serial
-    kernel(
-        flanges,
-        samples,
-        np.ascontiguousarray(offset, dtype=float),
-        axes,
-        points,
-        home,
-        shoulder,
-        wrist,
-        off_axis_3,
-        end_intervals,
-        end_samples,
-        out,
-    )
+    inverse_home = np.empty((4, 4))
+    rigid_inverse(np.ascontiguousarray(home, dtype=float), inverse_home)
+    geometry = (axes, points, inverse_home, shoulder, wrist, off_axis_3)
+    offset = np.ascontiguousarray(offset, dtype=float)
+    kernel(flanges, samples, offset, geometry, end_intervals, end_samples, out)
     return out
 
 
