@@ -12,23 +12,24 @@ solutions:
    (across one turn, closed, when the range spans one), and at :data:`END_SAMPLES` more inside
    each of the first :data:`END_INTERVALS` intervals where a slot's solutions begin or end (where
    the arm stretches and two slots merge: a held angle is often crossed just before);
-2. a held joint-3 angle starts from its neighbouring held angle's solutions (as in the numeric
-   solver), then where one of the eight solution slots passes it between two samples
-   (interpolated there), or ends within 0.5 rad of it;
+2. a held joint-3 angle starts where one of the eight solution slots passes it between two
+   samples (interpolated there), or ends within 0.5 rad of it, then from its neighbouring held
+   angle's solutions (as in the numeric solver; farther from the pose, so tried last);
 3. the set with joint 3 free starts from each branch's solution in the first held set that has
    one, then from each slot's solution nearest the middle of joint 7's range among those inside
    the limits; the numeric search runs only for a target none of these serves;
-4. every start is polished by :data:`POLISH_ITERATIONS` Levenberg–Marquardt steps on the chain
-   itself, inside the set's limits, and kept if it reaches the numeric solver's tolerance
-   (:data:`~baseplace.kernels.ik_levenberg.TOLERANCE`); each branch takes its first solution in
-   start order.
+4. the starts are polished by :data:`POLISH_ITERATIONS` Levenberg–Marquardt steps on the chain
+   itself, inside the set's limits, and kept if they reach the numeric solver's tolerance
+   (:data:`~baseplace.kernels.ik_levenberg.TOLERANCE`): first the first start of each branch (the
+   branch the start is on), then the others only where their branch is still missing; within
+   each round, each branch takes its first solution in start order.
 
 With ``near`` (the previous point of a move) each configuration is continued from its previous
 solution, as by the numeric solver; only one that loses its branch there is searched for along a
 sweep of its target, and takes the solution on its branch nearest its previous one.
 
 On 1,000 random reachable poses (``benchmarks/bench_ik.py``) the sweep finds about a quarter
-(Panda) and a sixth (xArm7) more configurations than the numeric search, and 94–97% of those the
+(Panda) and a sixth (xArm7) more configurations than the numeric search, and 93–97% of those the
 numeric search finds (``tests/test_ik_held_wrist.py`` checks both on 200 poses).
 
 Recognition: seven revolute joints whose axes 1–3 pass within :data:`MEETING_TOLERANCE` times the
@@ -206,8 +207,7 @@ class HeldWristIK(NumericIK):
         # sets' (as in the numeric solver), then from the sweep
         seeds = None if s == 0 else self._seeds(q, s, n_branches)
         starts = self._sweep_starts(context["all"], held, limits, seeds)
-        refined, codes = self._polish(chain, targets, starts, limits)
-        _assign(q_set, found_set, np.arange(len(targets)), refined, codes, None)
+        self._polish_by_branch(chain, targets, starts, limits, q_set, found_set)
         if np.isnan(held):
             # a pose reachable only between two samples: the numeric search of the free set
             rows = np.flatnonzero(~found.any(axis=1))
@@ -220,21 +220,71 @@ class HeldWristIK(NumericIK):
     def _sweep_starts(
         self, sweep: FloatArray, held: float, limits: FloatArray, seeds: FloatArray | None
     ) -> FloatArray:
-        """A set's starts (T, S, 7): ``seeds`` (T, b, 7) first when given, then at most
-        :data:`MAX_SWEEP_STARTS` of :func:`~baseplace.kernels.ik_held_wrist.gather_starts`',
-        inside ``limits``."""
+        """A set's starts (T, S, 7) inside ``limits``: at most :data:`MAX_SWEEP_STARTS` of
+        :func:`~baseplace.kernels.ik_held_wrist.gather_starts`' and ``seeds`` (T, b, 7) when
+        given, those first where joint 3 is free (they are solutions already) and last where it
+        is held (a neighbour's solution moved to the held angle is farther from the pose than
+        the sweep's starts, and takes two or three times their iterations)."""
         assert self.free_joint is not None
-        first = 0 if seeds is None else seeds.shape[1]
-        out = np.full((len(sweep), first + MAX_SWEEP_STARTS, sweep.shape[-1]), np.nan)
+        extra = 0 if seeds is None else seeds.shape[1]
+        out = np.full((len(sweep), MAX_SWEEP_STARTS + extra, sweep.shape[-1]), np.nan)
         low, high = np.ascontiguousarray(limits[:, 0]), np.ascontiguousarray(limits[:, 1])
-        if seeds is not None:
-            out[:, :first] = np.clip(seeds, low, high)
+        free = np.isnan(held)
+        front = extra if free else 0
         samples = self._samples()
         middle = 0.5 * (samples[0] + samples[-1])
         args = (self.free_joint, held, middle, low, high, _START_SLACK, _EDGE)
-        counts = gather_starts(sweep, *args, out[:, first:])
-        width = first + max(int(counts.max(initial=0)), 1)
-        return np.ascontiguousarray(out[:, :width])
+        counts = gather_starts(sweep, *args, out[:, front : front + MAX_SWEEP_STARTS])
+        width = max(int(counts.max(initial=0)), 1)
+        if seeds is not None:
+            at = 0 if free else width
+            out[:, at : at + extra] = np.clip(seeds, low, high)
+        return np.ascontiguousarray(out[:, : width + extra])
+
+    def _polish_by_branch(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        starts: FloatArray,
+        limits: FloatArray,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+    ) -> None:
+        """The starts (T, S, 7) polished into q (T, b, 7) and ``found`` (T, b) in two rounds: first
+        each branch's first start (by the branch the start itself is on), then the others whose
+        branch is still missing. Most starts repeat a branch found already: on the xArm7 this
+        polishes about half of them, and finds 12,265 configurations of 1,000 poses against
+        12,272 when every start is polished."""
+        usable = np.isfinite(starts).all(axis=-1)
+        branch = np.full(usable.shape, -1)
+        branch[usable] = self.branches.code(chain, starts[usable])
+        first = np.zeros(usable.shape, dtype=bool)
+        rows = np.arange(len(targets))
+        for b in range(q.shape[1]):
+            on = branch == b
+            pick = np.argmax(on, axis=1)
+            first[rows, pick] |= on[rows, pick]
+        self._polish_into(chain, targets, starts, first, limits, q, found)
+        missing = ~np.take_along_axis(found, np.maximum(branch, 0), axis=1)
+        self._polish_into(chain, targets, starts, usable & ~first & missing, limits, q, found)
+
+    def _polish_into(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        starts: FloatArray,
+        keep: NDArray[np.bool_],
+        limits: FloatArray,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+    ) -> None:
+        """The starts (T, S, 7) that ``keep`` (T, S) marks polished, each branch not yet found
+        taking the first of them on it."""
+        rows = np.flatnonzero(keep.any(axis=1))
+        if len(rows):
+            picked = _front(starts[rows], keep[rows])
+            refined, codes = self._polish(chain, targets[rows], picked, limits)
+            _assign(q, found, rows, refined, codes, None)
 
     def _polish(
         self, chain: Chain, targets: FloatArray, starts: FloatArray, limits: FloatArray
@@ -244,6 +294,14 @@ class HeldWristIK(NumericIK):
         codes = np.full(ok.shape, -1)
         codes[ok] = self.branches.code(chain, refined[ok])
         return refined, codes
+
+
+def _front(starts: FloatArray, keep: NDArray[np.bool_]) -> FloatArray:
+    """The kept starts of each row (R, S, n) moved to its front, in order, NaN after them."""
+    order = np.argsort(~keep, axis=1, kind="stable")[:, : max(int(keep.sum(axis=1).max()), 1)]
+    picked = np.take_along_axis(starts, order[..., None], axis=1)
+    picked[~np.take_along_axis(keep, order, axis=1)] = np.nan
+    return np.ascontiguousarray(picked)
 
 
 def _assign(
