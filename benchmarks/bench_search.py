@@ -18,11 +18,12 @@ Tasks (choices ours, not the paper's):
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
 - The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
   place: x, y and yaw, with their cells), from their task files.
-- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 4 seeded random tasks
-  over x, y in -1:0.02:1, z in -0.5:0.01:0.5.
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 12 seeded random
+  tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``; the first 4 are the
+  ones the search was tuned on, the other 8 were added afterwards to see how far that holds).
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 10 minutes on 2 cores), or
+so that the run measures the searches, not the dynamics; about 15 minutes on 2 cores), or
 ``--quick`` for a smoke run.
 """
 
@@ -304,6 +305,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
     parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
     parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
+    parser.add_argument("--volume-tasks", type=int, default=12, help="random 3-D ones (default 12)")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",
@@ -324,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
     cases += ur_cases(1 if args.quick else 4)
     cases += [] if args.quick else list(INDUSTRIAL)
     if not (args.no_3d or args.quick):
-        cases += [EXAMPLE_1, *random_cases(4, CUBE, "3-D paper arm", "c", 99)]
+        cases += [EXAMPLE_1, *random_cases(args.volume_tasks, CUBE, "3-D paper arm", "c", 99)]
     t0 = time.perf_counter()
     if args.jobs > 1:
         with ProcessPoolExecutor(args.jobs) as pool:

@@ -12,8 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_helpers import quadratic, small_space
 
-from baseplace.search import SearchSpace, run_search
+from baseplace.search import CachedObjective, SearchSpace, run_search
 from baseplace.search.auto import check_radius, default_budget
+from baseplace.search.local import TRACE_STEP, Prober, trace_valley
 from baseplace.search.result import EXACT, NOT_CONFIRMED, ParameterError
 
 
@@ -55,6 +56,24 @@ def face(bases: np.ndarray) -> np.ndarray:
     broad = 2.3 + np.sum((b[:, :2] - FOOT) ** 2, axis=1) + 0.5 * (b[:, 2] + 0.5)
     column = (np.abs(b[:, :2] - FOOT).max(axis=1) < 0.03) & (b[:, 2] >= 0.46)
     return np.where(column, 2.0, broad)
+
+
+def two_valleys(bases: np.ndarray) -> np.ndarray:
+    """Two thin valleys through the whole height of :func:`volume`, along which the cost nearly
+    vanishes (30 per metre from the valley's line, as an absolute signed work is near its zero):
+    a winding one holding the optimum where it passes nearest a grid node, and a straight one
+    whose floor (0.08) is cheaper than most of the first's nodes. What one of the benchmark's
+    million-base tasks looks like (its optimum 0.019 J, its second valley 0.068 J)."""
+    b = np.asarray(bases, dtype=float)
+    h = b[:, 2] + 0.5  # 0 to 1 up the space
+    winding = np.hypot(b[:, 0] - (-0.3037 + 0.7 * h + 0.15 * np.sin(3 * h)), b[:, 1] - (-0.4911 + 0.2 * h))
+    straight = np.hypot(b[:, 0] - (-0.8913 + 0.6 * h * h), b[:, 1] - (0.8877 - 0.5 * h))
+    return np.minimum(30.0 * winding, 0.08 + 30.0 * straight)
+
+
+def volume() -> SearchSpace:
+    """101 x 101 x 101 bases."""
+    return SearchSpace.from_ranges({"x": "-1:0.02:1", "y": "-1:0.02:1", "z": "-0.5:0.01:0.5"})
 
 
 def plane_space() -> SearchSpace:
@@ -178,6 +197,52 @@ def test_an_optimum_on_the_far_face_of_a_volume_is_found(seed: int) -> None:
     assert truth.best_cost == 2.0 and np.sum(truth.cost_map == 2.0) == 3  # of 132,651 bases
     found = run_search("auto", face, space, seed=seed, max_exhaustive=0)  # 2,000 evaluations
     assert found.best_cost == truth.best_cost
+    assert found.info["valleys_traced"] == 0  # its cost vanishes nowhere: nothing traced
+
+
+@pytest.fixture(scope="module")
+def two_valleys_truth():
+    return exhaustive(two_valleys, volume())
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_best_node_of_a_thin_valley_is_found_by_tracing_it(seed: int, two_valleys_truth) -> None:
+    # before the valleys were traced, 1 of 10 seeds found it (the others ended 0.03-0.13 above)
+    found = run_search("auto", two_valleys, volume(), seed=seed, max_exhaustive=0)  # 2,000
+    assert found.info["valleys_traced"] >= 2  # the straight one, whose floor is cheaper, too
+    assert found.best_cost == two_valleys_truth.best_cost
+    np.testing.assert_array_equal(found.best_indices, two_valleys_truth.best_indices)
+
+
+def test_a_trace_finds_the_cheapest_node_along_its_valley(two_valleys_truth) -> None:
+    space = volume()
+    cost_map = two_valleys_truth.cost_map
+    probe = Prober(CachedObjective(two_valleys, space), lambda: False)
+    start = np.array([70, 34, 90])  # the winding valley's node nearest its line at z = 0.4 m
+    assert cost_map[tuple(start)] < 0.4 and two_valleys_truth.best_indices[2] < 50  # far below
+    best, best_cost, nodes = trace_valley(probe, start, float(cost_map[tuple(start)]), limit=1.0)
+    heights = nodes[:, 2]
+    assert heights[0] == 0 and heights[-1] == 100  # the whole height, to both edges, ascending
+    assert np.all(np.diff(heights[1:-1]) == TRACE_STEP)
+    assert best_cost == two_valleys_truth.best_cost  # the winding valley holds the optimum
+    assert probe.cache.evaluations < 600  # of 1,030,301
+
+
+def test_a_trace_holds_the_yaw_it_starts_at(two_valleys_truth) -> None:
+    space = SearchSpace.from_ranges(
+        {"x": "-1:0.02:1", "y": "-1:0.02:1", "z": "-0.5:0.01:0.5", "yaw": "-90:90:90"}
+    )
+
+    def turned(bases: np.ndarray) -> np.ndarray:
+        return two_valleys(bases[:, :3]) + 0.01 * np.abs(bases[:, 3])  # yaw 0 is the cheapest
+
+    probe = Prober(CachedObjective(turned, space), lambda: False)
+    start = np.array([70, 34, 90, 1])  # yaw 0
+    _, best_cost, nodes = trace_valley(probe, start, float(turned(space.bases(start[None]))[0]), limit=1.0)
+    assert np.all(nodes[:, 3] == 1) and nodes[0, 2] == 0 and nodes[-1, 2] == 100
+    assert best_cost == two_valleys_truth.best_cost
+    evaluated = probe.cache.evaluated_indices()
+    assert np.all(evaluated[:, 3] == 1)  # not even the box around the start turns
 
 
 def test_a_budget_too_small_for_the_check_is_not_confirmed() -> None:

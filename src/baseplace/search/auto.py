@@ -6,9 +6,11 @@
 2. A space within the limit is evaluated whole (the lattice is not evaluated twice): the exact
    optimum and the cost map, certified :data:`~.result.EXACT`.
 3. Otherwise coarse-to-fine and differential evolution share the budget and the cache
-   (:func:`shares`), lines along each axis through the best base look for an optimum on a face
-   of the space (:func:`_axis_lines`), and a check evaluates every base within
-   :func:`check_radius` grid steps of the best one, moving on to any cheaper base it finds,
+   (:func:`shares`); in a volume whose best cost so far nearly vanishes (:data:`VALLEY_RATIO`),
+   DE gets less and the thin valleys through the best base and the next cheapest are traced
+   from end to end (:func:`_trace_valleys`); lines along each axis through the best base look
+   for an optimum on a face of the space (:func:`_axis_lines`), and a check evaluates every
+   base within :func:`check_radius` grid steps of the best one, moving on to any cheaper base it finds,
    until it finds none (certified) or the budget is spent (:data:`~.result.NOT_CONFIRMED`). The
    certificate also says whether the two searches, which start from nothing in common, ended
    at the same base.
@@ -27,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import coarse_to_fine, de
-from .local import IntArray, Prober, Spent, descend
+from .local import IntArray, Prober, Spent, best_of, descend, trace_valley
 from .objective import CachedObjective, Objective
 from .result import (
     EXACT,
@@ -53,8 +55,24 @@ EXHAUSTIVE_SECONDS = 10.0
 
 #: Shares of the budget (coarse-to-fine, then differential evolution; the check gets the rest)
 #: by the number of free coordinates: on planes coarse-to-fine does better, in volumes DE (see
-#: the README's table from benchmarks/bench_search.py).
+#: the README's table from benchmarks/bench_search.py). A valley (:data:`VALLEY_RATIO`) gives DE
+#: :data:`VALLEY_DE_SHARE` instead.
 SHARES = {2: (0.75, 0.15), 3: (0.35, 0.5)}
+
+#: A space of three position axes is searched as a valley when, after coarse-to-fine, its best
+#: cost is below this share of the median cost on its first lattice: the cost nearly vanishes
+#: along a thin valley (an absolute value of a signed work through zero), which a grid samples
+#: unevenly.
+VALLEY_RATIO = 0.02
+#: A valley's trace ends where its floor rises above this share of that median (there, it has
+#: left the valley).
+VALLEY_FLOOR = 0.1
+#: DE's share in a valley (instead of :data:`SHARES`; the traces may then spend all but the
+#: check's share), how many valleys are traced at most, and how far [grid steps] from every
+#: traced node the next one starts.
+VALLEY_DE_SHARE = 0.15
+TRACES = 3
+TRACE_APART = 5
 
 
 def shares(space: SearchSpace) -> tuple[float, float]:
@@ -122,8 +140,9 @@ def run(
         ``certificate`` says how the optimum is known. ``info`` holds ``path`` ("exhaustive" or
         "portfolio"), ``max_exhaustive`` and ``why`` (what was chosen and why), the measured
         ``rate_bases_per_s`` (None when ``max_exhaustive`` was given), and for the portfolio
-        each search's best cost and base (``coarse_to_fine``, ``de``), and ``starts``, the
-        number of the caller's starts given. The exhaustive path returns the ``cost_map``.
+        each search's best cost and base (``coarse_to_fine``, ``de``), ``valleys_traced``
+        (begun), and ``starts``, the number of the caller's starts given. The
+        exhaustive path returns the ``cost_map``.
     """
     t0 = time.perf_counter()
     if max_exhaustive is not None and (int(max_exhaustive) != max_exhaustive or max_exhaustive < 0):
@@ -241,6 +260,10 @@ def _portfolio(
         lambda: coarse_to_fine.search(probe, rng, {}, first=first, hints=hints),
     )
     info["coarse_to_fine"] = _best_record(space, cache.best_cost, cache.best_flat)
+    floor = _valley_floor(probe, first)
+    info["valleys_traced"] = 0
+    if floor is not None:
+        de_share = VALLEY_DE_SHARE
     de_budget = min(int(de_share * total), total - cache.evaluations - reserve)
     if de_budget > 0:
         found = de.run(
@@ -252,6 +275,8 @@ def _portfolio(
         )
         flat = int(space.ravel(found.best_indices)) if found.feasible else -1
         info["de"] = _best_record(space, found.best_cost, flat)
+    if floor is not None:
+        _phase(probe, total - reserve, lambda: _trace_valleys(probe, floor, info))
     _phase(probe, total - reserve, lambda: _axis_lines(probe, LINE_VALUES))
     certificate = _check(probe, radius, info)
     # budget left after the check: more coarse-to-fine (new lattices and starts), keeping enough
@@ -303,6 +328,50 @@ def _axis_lines(probe: Prober, count: int) -> None:
     k = int(np.argmin(costs))
     if costs[k] < before:
         descend(probe, points[k], float(costs[k]), 2)
+
+
+def _valley_floor(probe: Prober, lattice: coarse_to_fine.Lattice) -> float | None:
+    """The cost above which a valley's trace ends (:data:`VALLEY_FLOOR` of the median cost on
+    the first ``lattice``, an even sample of the space) when the space has three position axes
+    and its best cost so far is below :data:`VALLEY_RATIO` of that median (a positive one: the
+    test is for a cost that nearly vanishes); None otherwise."""
+    costs = lattice.costs[np.isfinite(lattice.costs)]
+    if len(probe.position_axes) < 3 or probe.cache.best_flat < 0 or not len(costs):
+        return None
+    median = float(np.median(costs))
+    near_zero = 0.0 < median and probe.cache.best_cost < VALLEY_RATIO * median
+    return VALLEY_FLOOR * median if near_zero else None
+
+
+def _trace_valleys(probe: Prober, floor: float, info: dict[str, Any]) -> None:
+    """Trace (:func:`~.local.trace_valley`) the valley through the best base, then through the
+    cheapest base seen more than :data:`TRACE_APART` grid steps from every node traced so far,
+    while that one lies below ``floor`` (is in a valley), :data:`TRACES` valleys at most: the
+    best base's valley need not hold the optimum. Counts them in ``info["valleys_traced"]``."""
+    space = probe.space
+    start, cost = space.unravel(np.int64(probe.cache.best_flat)), probe.cache.best_cost
+    traced = []
+    while True:
+        info["valleys_traced"] += 1
+        traced.append(trace_valley(probe, start, cost, floor)[2])
+        following = _cheapest_apart(probe, np.concatenate(traced))
+        if len(traced) == TRACES or following is None or following[1] > floor:
+            return
+        start, cost = following
+
+
+def _cheapest_apart(probe: Prober, traced: IntArray) -> tuple[IntArray, float] | None:
+    """The cheapest base seen more than :data:`TRACE_APART` grid steps (Chebyshev, position
+    axes) from every base of ``traced`` (m, d), and its cost; None if there is none."""
+    seen = probe.cache.evaluated_indices()
+    pos = probe.position_axes
+    near = np.zeros(len(seen), dtype=bool)
+    block = 256  # seen x traced in blocks: a few MB at a time, whatever the budget
+    for i in range(0, len(seen), block):
+        for j in range(0, len(traced), block):
+            gap = np.abs(seen[i : i + block, None, pos] - traced[None, j : j + block, pos]).max(axis=2)
+            near[i : i + block] |= (gap <= TRACE_APART).any(axis=1)
+    return best_of(seen[~near], probe.cache(seen[~near]))  # all evaluated: no evaluation
 
 
 def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:

@@ -9,6 +9,7 @@ values are far apart, steps by one value at most. Nothing here wraps yaw around:
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -25,6 +26,11 @@ RING_RADIUS = 3
 
 #: Steps [grid steps] at which the valley step probes along the valley's axis, both ways.
 VALLEY_STEPS = (2, 4, 8, 16, 32)
+
+#: Layers [grid steps] a valley trace (:func:`trace_valley`) advances between cross-sections, and
+#: the cheapest bases around its start whose principal axis gives its direction.
+TRACE_STEP = 2
+TRACE_AXIS_POINTS = 10
 
 
 class Spent(Exception):
@@ -98,14 +104,27 @@ class Prober:
     def around(self, centre: IntArray, offsets: IntArray) -> IntArray:
         """The distinct grid points ``centre + offsets`` clipped onto the grid, without ``centre``,
         in the order of ``offsets``."""
-        top = np.array(self.space.shape, dtype=np.intp) - 1
-        points: IntArray = np.clip(centre[None, :] + offsets, 0, top)
-        flat = self.space.ravel(points)
-        _, first = np.unique(flat, return_index=True)
-        keep = np.sort(first)
-        keep = keep[flat[keep] != self.space.ravel(centre)]
-        chosen: IntArray = points[keep]
+        points, flat = self._clipped(centre[None, :] + offsets)
+        keep = _first_of_each(flat)
+        chosen: IntArray = points[keep[flat[keep] != self.space.ravel(centre)]]
         return chosen
+
+    def distinct(self, points: IntArray) -> IntArray:
+        """Grid indices (n, d) clipped onto the grid, each once, in their order."""
+        clipped, flat = self._clipped(points)
+        chosen: IntArray = clipped[_first_of_each(flat)]
+        return chosen
+
+    def _clipped(self, points: IntArray) -> tuple[IntArray, NDArray[np.intp]]:
+        top = np.array(self.space.shape, dtype=np.intp) - 1
+        clipped: IntArray = np.clip(points, 0, top)
+        return clipped, self.space.ravel(clipped)
+
+
+def _first_of_each(flat: NDArray[np.intp]) -> NDArray[np.intp]:
+    """Positions (ascending) of the first occurrence of each value of ``flat``."""
+    _, first = np.unique(flat, return_index=True)
+    return np.sort(first)
 
 
 def best_of(indices: IntArray, costs: NDArray[np.float64]) -> tuple[IntArray, float] | None:
@@ -177,9 +196,9 @@ def ring_polish(probe: Prober, start: IntArray, cost: float) -> tuple[IntArray, 
 
 
 def valley_axis(probe: Prober, centre: IntArray, count: int = 8) -> NDArray[np.float64] | None:
-    """The principal axis (unit, in index steps over the position axes) of the cheapest ``count``
-    evaluated bases within :data:`RING_RADIUS` of ``centre``: the direction of a narrow valley
-    the cheap bases lie along. None when there are too few of them."""
+    """The principal axis (in index steps over the position axes, its largest component one
+    step) of the cheapest ``count`` evaluated bases within :data:`RING_RADIUS` of ``centre``: the
+    direction of a narrow valley the cheap bases lie along. None when there are too few of them."""
     pos = probe.position_axes
     if len(pos) < 2:
         return None
@@ -187,14 +206,19 @@ def valley_axis(probe: Prober, centre: IntArray, count: int = 8) -> NDArray[np.f
     points = np.concatenate([centre[None, :], *near])
     points = points[[int(f) in probe.cache for f in probe.space.ravel(points)]]
     costs = probe.cache(points) if len(points) else np.zeros(0)  # all known: no evaluation
-    points, costs = points[np.isfinite(costs)], costs[np.isfinite(costs)]
-    if len(points) < len(pos) + 1:
+    return _principal_axis(points[:, pos], costs, count)
+
+
+def _principal_axis(points: IntArray, costs: NDArray[np.float64], count: int) -> NDArray[np.float64] | None:
+    """The principal axis (largest component +-1) of the ``count`` cheapest finite points (m, p),
+    or None when fewer than p + 1 are finite."""
+    finite = np.isfinite(costs)
+    if finite.sum() < points.shape[1] + 1:
         return None
-    cheapest = points[np.argsort(costs, kind="stable")[:count]][:, pos].astype(float)
-    centred = cheapest - cheapest.mean(axis=0)
-    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    cheapest = points[finite][np.argsort(costs[finite], kind="stable")[:count]].astype(float)
+    _, _, vt = np.linalg.svd(cheapest - cheapest.mean(axis=0), full_matrices=False)
     axis: NDArray[np.float64] = vt[0] / np.abs(vt[0]).max()
-    return axis  # the largest component one grid step
+    return axis
 
 
 def valley_step(probe: Prober, start: IntArray, cost: float) -> tuple[IntArray, float]:
@@ -224,3 +248,103 @@ def descend(probe: Prober, start: IntArray, cost: float, step: int) -> tuple[Int
             return best, best_cost
         best, best_cost = pattern_search(probe, moved, moved_cost, 1)
         best, best_cost = ring_polish(probe, best, best_cost)
+
+
+def trace_valley(
+    probe: Prober, start: IntArray, cost: float, limit: float
+) -> tuple[IntArray, float, IntArray]:
+    """Follow the narrow valley through ``start`` both ways, to the space's edges or to where its
+    floor rises above ``limit``; returns the cheapest base seen, its cost, and the nodes the
+    trace went through (m, d), ascending along its main axis. Yaw stays at ``start``'s.
+
+    The valley's axis is the principal axis of the :data:`TRACE_AXIS_POINTS` cheapest bases
+    within Chebyshev distance 2 of ``start`` (position axes); the position axis it runs most
+    along is the trace's main axis. The trace moves :data:`TRACE_STEP` layers along it at a
+    time (to the last layer at an edge), each time evaluating a cross-section (the predicted
+    node and its neighbours one step away on each other position axis), moving to its cheapest
+    node and bending its direction half way towards the step it took; then, in the layer it
+    stepped over, the nodes around the straight line between the two nodes either side.
+    A grid samples a thin valley unevenly (the cost at a node depends on how near the valley
+    passes), so its floor is a row of local minima and its best node is only found by looking
+    along all of it.
+    """
+    pos = probe.position_axes
+    offsets = np.concatenate([probe.offsets(r, ring=True) for r in (1, 2)])
+    box = probe.around(start, offsets[np.all(offsets[:, probe.yaw_axes] == 0, axis=1)])
+    box_costs = probe.costs(box)
+    points, costs = np.concatenate([start[None], box]), np.concatenate([[cost], box_costs])
+    axis = _principal_axis(points[:, pos], costs, TRACE_AXIS_POINTS)
+    best, best_cost = start, cost
+    cheapest = best_of(box, box_costs)
+    if cheapest is not None and cheapest[1] < cost:
+        best, best_cost = cheapest
+    if axis is None:
+        return best, best_cost, best[None, :]
+    main = int(np.argmax(np.abs(axis)))
+    # the same way round whatever sign the SVD gives: the order of evaluation, and so what a
+    # budget that ends during a trace leaves, does not depend on the linear-algebra library
+    step = TRACE_STEP * axis / axis[main]
+    ahead, behind = (_one_way(probe, best, sign * step, main, limit) for sign in (1, -1))
+    nodes = np.array([*behind[::-1], best, *ahead])
+    gaps = [_between(a, b, pos, main) for a, b in zip(nodes[:-1], nodes[1:], strict=True)]
+    seen = np.concatenate([nodes, *gaps])
+    found = best_of(seen, probe.cache(seen))  # all evaluated on the way
+    if found is not None and found[1] < best_cost:
+        best, best_cost = found
+    return best, best_cost, nodes
+
+
+def _one_way(
+    probe: Prober, start: IntArray, drift: NDArray[np.float64], main: int, limit: float
+) -> list[IntArray]:
+    """The nodes a trace (:func:`trace_valley`) goes through from ``start`` (not included), its
+    first step ``drift`` (p,) over the position axes (``main`` the index of the main one among
+    them), to the space's edge or above ``limit``; the layers it steps over are evaluated as it
+    goes, so that a budget ending during the trace keeps what it has seen."""
+    pos = probe.position_axes
+    edge = (probe.space.shape[pos[main]] - 1) if drift[main] > 0 else 0
+    cross = _cross_section(probe.space.dims, pos, pos[main])
+    point = start
+    path: list[IntArray] = []
+    while point[pos[main]] != edge:
+        ahead = point.copy()
+        ahead[pos] = np.rint(point[pos] + drift).astype(np.intp)
+        if (ahead[pos[main]] - edge) * np.sign(drift[main]) > 0:
+            ahead[pos[main]] = edge  # the last layer, nearer than a whole step
+        candidates = probe.distinct(ahead[None, :] + cross)
+        step = best_of(candidates, probe.costs(candidates))
+        if step is None or step[1] > limit:
+            break
+        taken = (step[0] - point)[pos].astype(float)
+        drift = 0.5 * drift + 0.5 * taken * TRACE_STEP / max(abs(taken[main]), 1.0)
+        probe.costs(probe.distinct(_between(point, step[0], pos, main)))
+        point = step[0]
+        path.append(point)
+    return path
+
+
+def _between(a: IntArray, b: IntArray, pos: list[int], main: int) -> IntArray:
+    """The nodes (m, d) around the straight line from ``a`` to ``b`` in each layer of the main
+    position axis (``pos[main]``) strictly between them: on every other position axis, the two
+    values either side of the line (one where it passes through a node)."""
+    axis = pos[main]
+    low, high = sorted((int(a[axis]), int(b[axis])))
+    out = np.zeros((0, len(a)), dtype=np.intp)
+    for layer in range(low + 1, high):
+        line = a[pos] + (layer - a[axis]) / (b[axis] - a[axis]) * (b[pos] - a[pos]).astype(float)
+        values = [[layer] if k == main else sorted({math.floor(v), math.ceil(v)}) for k, v in enumerate(line)]
+        nodes = np.repeat(a[None, :], math.prod(len(v) for v in values), axis=0)
+        nodes[:, pos] = list(itertools.product(*values))
+        out = np.concatenate([out, nodes])
+    return out
+
+
+def _cross_section(dims: int, position_axes: list[int], along: int) -> IntArray:
+    """Offsets (m, d): none, and one step either way on each position axis but ``along``."""
+    out = [np.zeros(dims, dtype=np.intp)]
+    for axis in position_axes:
+        for sign in (-1, 1):
+            if axis != along:
+                out.append(np.zeros(dims, dtype=np.intp))
+                out[-1][axis] = sign
+    return np.array(out)
