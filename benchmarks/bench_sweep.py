@@ -18,6 +18,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -101,6 +102,28 @@ def sweep(path: str, repeats: int, max_grid: int = 2_000_000) -> None:
     row(f"{path} grid, {n:,} bases", wall, samples(problem, n), pin_s, extra)
 
 
+def map_memory(path: str, step_m: float, tmp: Path) -> None:
+    """``baseplace map`` of ``examples/path`` with its x and y steps refined to ``step_m``, in a
+    process of its own: its wall time and peak resident memory, the sweep streamed to disk."""
+    import os
+
+    text = (ROOT / "examples" / path).read_text(encoding="utf-8")
+    task = tmp / path
+    task.write_text(text.replace(":0.01:", f":{step_m:g}:"), encoding="utf-8")
+    bases = load_task_file(task).problem.space.size
+    command = [str(Path(sys.executable).with_name("baseplace")), "map", str(task), "--quiet"]
+    command += ["--out", str(tmp / "out"), "--max-grid", str(bases)]
+    start = time.perf_counter()
+    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode:
+        raise SystemExit(f"baseplace map failed: {child.stderr.read().decode() if child.stderr else ''}")
+    name = f"baseplace map, {path} at {step_m:g} m"
+    print(f"{name:38} {wall:9.3f} s  {bases:>13,} bases  peak RSS {usage.ru_maxrss / 1024:.0f} MB")
+
+
 def _busy_loop(n: int) -> float:
     """A compiled loop of floating-point work that touches no memory: what two cores give when
     nothing is shared but the machine itself."""
@@ -153,7 +176,11 @@ def thread_scaling(path: str, repeats: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--skip-million", action="store_true", help="leave out Example 1's 1,030,301 bases")
+    parser.add_argument(
+        "--skip-million",
+        action="store_true",
+        help="leave out Example 1's 1,030,301 bases and the map of 4,004,001",
+    )
     parser.add_argument("--pin-yardstick", metavar="EXAMPLE", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.pin_yardstick:
@@ -164,6 +191,10 @@ def main() -> None:
     sweep("ur5e_palletizing.yaml", args.repeats)
     if not args.skip_million:
         sweep("example1.yaml", 1)
+        with tempfile.TemporaryDirectory() as tmp:
+            # the memory of a whole command, beside the same command on 100 times as many bases
+            map_memory("example3.yaml", 0.01, Path(tmp))
+            map_memory("example3.yaml", 0.001, Path(tmp))
     thread_scaling("example3.yaml", args.repeats)
     thread_scaling("ur5e_palletizing.yaml", args.repeats)
 

@@ -144,16 +144,15 @@ def test_a_distant_base_of_nearly_the_same_cost_is_a_tie() -> None:
 def _maps(space: SearchSpace, index_ed: np.ndarray) -> study.CostMaps:
     shape = (1, *space.shape)
     values = index_ed.reshape(shape)
-    return study.CostMaps(
-        space=space,
-        labels=("only",),
+    return study.CostMaps.of_arrays(
+        space,
+        ("only",),
         feasible=np.ones(shape, dtype=bool),
         reason=np.zeros(shape, dtype=np.int64),
         index_ed=values,
         energy_j=values,
         absolute_work_j=values,
         critic_torque_nm=values,
-        wall_s=0.0,
     )
 
 

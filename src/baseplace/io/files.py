@@ -1,5 +1,5 @@
 """Writing files atomically (the one writer lives with the studies, whose sweeps stream to disk)."""
 
-from ..study.files import atomic_save_npz, atomic_write_bytes, atomic_write_text
+from ..study.files import atomic_save_npz_blocks, atomic_write_bytes, atomic_write_text
 
-__all__ = ["atomic_save_npz", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["atomic_save_npz_blocks", "atomic_write_bytes", "atomic_write_text"]

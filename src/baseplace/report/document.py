@@ -67,6 +67,7 @@ def _cost_map(cm: CostMap) -> dict[str, Any]:
         "axes": [cm.names[a] for a in cm.axes],
         "values_a": cm.values_a,
         "values_b": cm.values_b,
+        "stride": cm.stride,
         "held": [cm.names[i] for i in cm.held_axes],
         "optimum_slice": cm.optimum_slice,
         "slices_in_space": cm.slices_in_space,

@@ -121,8 +121,9 @@ def cost_map_figure(report: Report) -> go.Figure:
                 hovertemplate=f"{name}<br>{reports.format_base(base)}<br>{label} = {cost:.5g}<extra></extra>",
             )
         )
+    at = "at every base" if cm.stride == 1 else f"at one base in {cm.stride} along each axis"
     layout: dict[str, Any] = {
-        "title": {"text": f"{label} at every base" + _slice_title(cm, cm.optimum_slice), "y": 0.98},
+        "title": {"text": f"{label} {at}" + _slice_title(cm, cm.optimum_slice), "y": 0.98},
         "xaxis": {"title": {"text": f"{xname} [m]"}, "constrain": "domain"},
         "yaxis": {"title": {"text": f"{yname} [m]"}, "scaleanchor": "x", "constrain": "domain"},
         "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
@@ -142,7 +143,7 @@ def cost_map_figure(report: Report) -> go.Figure:
                         "label": s.label,
                         "args": [
                             {"z": [_rounded_list(p) for p in planes(k)]},
-                            {"title.text": f"{label} at every base" + _slice_title(cm, k)},
+                            {"title.text": f"{label} {at}" + _slice_title(cm, k)},
                             traces,
                         ],
                     }

@@ -90,6 +90,12 @@ def render(report: Report) -> str:
                 if len(report.cost_map.slices) < report.cost_map.slices_in_space
                 else ""
             )
+            + (
+                f" One base in {report.cost_map.stride} along each axis is drawn (the optimum's "
+                "among them): the whole plane would not fit a page."
+                if report.cost_map.stride > 1
+                else ""
+            )
             + "</p>"
         )
     else:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..evaluate import configurations
 from ..kernels.reasons import Reason
@@ -18,6 +19,81 @@ from .problem import FloatArray, PlacementProblem, Progress, quiet
 from .remote import READ_AHEAD_STEPS, Remote, local_evaluator, sweep_chunk
 from .store import ARRAYS, SweepStore
 
+#: Bases per block when a pass reads the maps (:meth:`CostMaps.blocks`): with the UR's 8
+#: configurations about 20 MB of the store at a time.
+BLOCK_BASES = 65_536
+
+
+class Columns(Protocol):
+    """Where the maps' arrays are: in memory, or a :class:`~.store.SweepStore` on disk."""
+
+    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Every array at bases ``[start, stop)``, (configurations, stop - start) each."""
+        ...
+
+
+@dataclass(frozen=True)
+class InMemory:
+    """The maps' arrays in memory, (configurations, bases) each."""
+
+    arrays: dict[str, np.ndarray]
+
+    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        return {name: array[:, start:stop] for name, array in self.arrays.items()}
+
+    def write(self, row: int, start: int, values: dict[str, np.ndarray]) -> None:
+        """Configuration ``row``'s values from base ``start`` on, one 1-D array per name."""
+        for name, array in self.arrays.items():
+            values_of = values[name]
+            array[row, start : start + len(values_of)] = values_of
+
+
+@dataclass(frozen=True)
+class MapBlock:
+    """The maps at bases ``[start, stop)`` under one criterion (see :meth:`CostMaps.blocks`).
+
+    Attributes
+    ----------
+    start, stop : int
+        Flat indices (C order) of the space's bases.
+    cost : ndarray, shape (m,)
+        The lowest cost over the configurations feasible there; inf where none is.
+    choice : ndarray of int, shape (m,)
+        The configuration kept (the first where none is feasible).
+    columns : dict of str to ndarray, shape (k, m)
+        Every array of the maps at these bases.
+    """
+
+    start: int
+    stop: int
+    cost: FloatArray
+    choice: NDArray[np.intp]
+    columns: dict[str, np.ndarray]
+
+    def chosen(self, name: str) -> np.ndarray:
+        """Array ``name`` at the configuration kept per base, (m,)."""
+        return np.asarray(np.take_along_axis(self.columns[name], self.choice[None], axis=0)[0])
+
+    def any_reason(self) -> NDArray[np.int64]:
+        """Per base: 0 if some configuration is feasible, else the furthest check reached."""
+        return _any_reason(self.columns)
+
+
+def _under(criterion: Criterion, columns: dict[str, np.ndarray]) -> tuple[FloatArray, NDArray[np.intp]]:
+    """The cost (m,) under ``criterion`` and the configuration kept (m,) of maps' arrays (k, m)."""
+    per = criterion.cost(columns["index_ed"], columns["energy_j"], columns["critic_torque_nm"])
+    masked = np.where(columns["feasible"] & np.isfinite(per), per, np.inf)
+    choice = np.argmin(masked, axis=0)
+    return np.take_along_axis(masked, choice[None], axis=0)[0], choice
+
+
+def _any_reason(columns: dict[str, np.ndarray]) -> NDArray[np.int64]:
+    """Per base of maps' arrays (k, m): 0 if some configuration is feasible, else the furthest
+    check reached (a base whose every figure was not finite says so)."""
+    stage = np.where(columns["reason"] == Reason.NOT_FINITE, -1, columns["reason"])
+    out = np.where(columns["feasible"].any(axis=0), 0, stage.max(axis=0))
+    return np.where(out < 0, int(Reason.NOT_FINITE), out).astype(np.int64)
+
 
 @dataclass(frozen=True, eq=False)
 class CostMaps:
@@ -25,58 +101,158 @@ class CostMaps:
 
     With ``configuration: auto`` a base's cost under a criterion is the lowest over the
     configurations feasible there, so one pass per configuration gives every criterion's map.
+    The arrays are in memory, or in a sweep's files on disk; :meth:`blocks`, :meth:`best` and
+    :meth:`at` read them a block at a time, so that they work on a space of any size, while the
+    whole-map attributes (:attr:`feasible` and the others, :meth:`cost`) hold all of it at once.
 
     Attributes
     ----------
     space : SearchSpace
     labels : tuple of str
         Configurations, length k.
-    feasible : ndarray of bool, shape (k, *space.shape)
-    reason : ndarray of int, shape (k, *space.shape)
-    index_ed, energy_j, absolute_work_j, critic_torque_nm : ndarray, shape (k, *space.shape)
-        NaN where infeasible.
+    columns : Columns
+        The arrays, (k, space.size) each (:data:`~.store.ARRAYS`).
     wall_s : float
         Time of the whole pass [s].
     """
 
     space: SearchSpace
     labels: tuple[str, ...]
-    feasible: NDArray[np.bool_]
-    reason: NDArray[np.int64]
-    index_ed: FloatArray
-    energy_j: FloatArray
-    absolute_work_j: FloatArray
-    critic_torque_nm: FloatArray
+    columns: Columns
     wall_s: float
+
+    @classmethod
+    def of_arrays(
+        cls, space: SearchSpace, labels: tuple[str, ...], wall_s: float = 0.0, **arrays: ArrayLike
+    ) -> CostMaps:
+        """Maps of arrays (k, *space.shape) in memory, one per name of :data:`~.store.ARRAYS`."""
+        k = len(labels)
+        flat = {name: np.asarray(arrays[name]).reshape(k, space.size) for name in ARRAYS}
+        return cls(space=space, labels=labels, columns=InMemory(flat), wall_s=wall_s)
 
     @property
     def evaluations(self) -> int:
         return self.space.size
 
-    def cost(self, criterion: Criterion) -> tuple[FloatArray, NDArray[np.intp]]:
-        """Cost map (space.shape; inf where infeasible) and the configuration kept per base."""
-        per = criterion.cost(self.index_ed, self.energy_j, self.critic_torque_nm)
-        masked = np.where(self.feasible & np.isfinite(per), per, np.inf)
-        choice = np.argmin(masked, axis=0)
-        return np.take_along_axis(masked, choice[None], axis=0)[0], choice
+    def _whole(self, name: str) -> np.ndarray:
+        return self.columns.read(0, self.space.size)[name].reshape(len(self.labels), *self.space.shape)
 
-    def take(self, values: FloatArray, choice: NDArray[np.intp]) -> FloatArray:
-        """A per-configuration map (k, *shape) at the configuration kept per base."""
-        return np.asarray(np.take_along_axis(values, choice[None], axis=0)[0], dtype=np.float64)
+    @property
+    def feasible(self) -> NDArray[np.bool_]:
+        """(k, *space.shape), the whole map."""
+        return self._whole("feasible")
+
+    @property
+    def reason(self) -> NDArray[np.int64]:
+        """(k, *space.shape), the whole map: the reason a configuration is infeasible, 0 if not."""
+        return self._whole("reason")
+
+    @property
+    def index_ed(self) -> FloatArray:
+        """(k, *space.shape), the whole map; NaN where infeasible."""
+        return self._whole("index_ed")
+
+    @property
+    def energy_j(self) -> FloatArray:
+        """(k, *space.shape), the whole map; NaN where infeasible."""
+        return self._whole("energy_j")
+
+    @property
+    def absolute_work_j(self) -> FloatArray:
+        """(k, *space.shape), the whole map; NaN where infeasible."""
+        return self._whole("absolute_work_j")
+
+    @property
+    def critic_torque_nm(self) -> FloatArray:
+        """(k, *space.shape), the whole map; NaN where infeasible."""
+        return self._whole("critic_torque_nm")
+
+    def blocks(self, criterion: Criterion, size: int | None = None) -> Iterator[MapBlock]:
+        """The maps under ``criterion``, ``size`` (:data:`BLOCK_BASES`) bases at a time in flat
+        (C) order."""
+        size = size or BLOCK_BASES
+        for start in range(0, self.space.size, size):
+            stop = min(start + size, self.space.size)
+            columns = self.columns.read(start, stop)
+            yield MapBlock(start, stop, *_under(criterion, columns), columns)
+
+    def cost(self, criterion: Criterion) -> tuple[FloatArray, NDArray[np.intp]]:
+        """Cost map (space.shape; inf where infeasible) and the configuration kept per base: the
+        whole map at once."""
+        parts = list(self.blocks(criterion))
+        cost = np.concatenate([b.cost for b in parts]).reshape(self.space.shape)
+        return cost, np.concatenate([b.choice for b in parts]).reshape(self.space.shape)
+
+    def best_index(self, criterion: Criterion) -> int | None:
+        """The flat index of the optimum (the first in C order among equals); None when no base
+        is feasible. Reads the maps a block at a time."""
+        best, best_cost = None, np.inf
+        for block in self.blocks(criterion):
+            i = int(np.argmin(block.cost))
+            if block.cost[i] < best_cost:
+                best, best_cost = block.start + i, float(block.cost[i])
+        return best
 
     def best(self, criterion: Criterion) -> tuple[FloatArray, float]:
         """The optimum base (d,) and its cost; NaN base and inf cost when none is feasible."""
-        cost, _ = self.cost(criterion)
-        flat = int(np.argmin(cost))
-        if not np.isfinite(cost.flat[flat]):
+        flat = self.best_index(criterion)
+        if flat is None:
             return np.full(self.space.dims, np.nan), float("inf")
-        return self.space.bases(self.space.unravel(np.int64(flat))), float(cost.flat[flat])
+        cost, _ = self.at(criterion, np.array([flat]))
+        return self.space.bases(self.space.unravel(np.int64(flat))), float(cost[0])
+
+    def at(self, criterion: Criterion, flat: ArrayLike) -> tuple[FloatArray, NDArray[np.int64]]:
+        """The cost and :meth:`MapBlock.any_reason` at the bases of flat indices ``flat`` (any
+        shape), reading only the blocks that hold them."""
+        where = np.asarray(flat, dtype=np.int64)
+        order = np.argsort(where.ravel(), kind="stable")
+        wanted = where.ravel()[order]
+        cost, reason = np.empty(wanted.size), np.empty(wanted.size, dtype=np.int64)
+        size = BLOCK_BASES
+        for first in np.unique(wanted // size):
+            lo, hi = np.searchsorted(wanted, [first * size, (first + 1) * size])
+            start = int(first) * size
+            whole = self.columns.read(start, min(start + size, self.space.size))
+            columns = {name: array[:, wanted[lo:hi] - start] for name, array in whole.items()}
+            cost[lo:hi], reason[lo:hi] = _under(criterion, columns)[0], _any_reason(columns)
+        out_cost, out_reason = np.empty(wanted.size), np.empty(wanted.size, dtype=np.int64)
+        out_cost[order], out_reason[order] = cost, reason
+        return out_cost.reshape(where.shape), out_reason.reshape(where.shape)
+
+    def planes(
+        self,
+        criterion: Criterion,
+        axes: tuple[int, int],
+        held: Sequence[Sequence[int]],
+        rows: ArrayLike | None = None,
+        columns: ArrayLike | None = None,
+    ) -> list[tuple[FloatArray, NDArray[np.int64]]]:
+        """Slices of the maps over coordinates ``axes = (a, b)``: for each index tuple of
+        ``held`` (one index per coordinate of the space; those of ``axes`` are ignored), the cost
+        and :meth:`MapBlock.any_reason` at the indices ``rows`` of coordinate a and ``columns``
+        of coordinate b (every one by default), (len(rows), len(columns)) each; in one pass."""
+        shape = self.space.shape
+        a, b = axes
+        rows = np.arange(shape[a]) if rows is None else np.asarray(rows, dtype=np.int64)
+        columns = np.arange(shape[b]) if columns is None else np.asarray(columns, dtype=np.int64)
+        ia, ib = np.meshgrid(rows, columns, indexing="ij")
+        flat = [
+            np.ravel_multi_index(
+                [ia if i == a else ib if i == b else np.full_like(ia, index[i]) for i in range(len(shape))],
+                shape,
+            )
+            for index in held
+        ]
+        cost, reason = self.at(
+            criterion, np.stack(flat) if flat else np.zeros((0, *ia.shape), dtype=np.int64)
+        )
+        return list(zip(cost, reason, strict=True))
 
     def any_reason(self) -> NDArray[np.int64]:
-        """Per base: 0 if some configuration is feasible, else the furthest check reached."""
-        stage = np.where(self.reason == Reason.NOT_FINITE, -1, self.reason)
-        out = np.where(self.feasible.any(axis=0), 0, stage.max(axis=0))
-        return np.where(out < 0, int(Reason.NOT_FINITE), out).astype(np.int64)
+        """Per base (space.shape): 0 if some configuration is feasible, else the furthest check
+        reached; the whole map at once."""
+        parts = [b.any_reason() for b in self.blocks(Criterion())]
+        return np.concatenate(parts).reshape(self.space.shape)
 
 
 #: Bytes of results (the :class:`~baseplace.evaluation.Evaluation` arrays) one local pass of the
@@ -116,7 +292,8 @@ def cost_maps(
     store : path, optional
         A folder to stream the maps into (:class:`~.store.SweepStore`): memory stays bounded
         whatever the space's size, and a sweep stopped at any moment resumes there, with the same
-        maps. The maps returned are then memory maps of its files.
+        maps. The maps returned then read its files (block by block in :meth:`CostMaps.blocks`,
+        :meth:`~CostMaps.best` and :meth:`~CostMaps.at`).
 
     Returns
     -------
@@ -131,30 +308,24 @@ def cost_maps(
     step = sweep_chunk(problem.robot, tasks[0])
     chunk = _steps_per_pass(problem, step) * step if remote is None else remote.block(problem.robot, tasks[0])
     k, n = len(labels), space.size
-    disk = None if store is None else SweepStore(store, problem, criterion, labels, step)
-    arrays: dict[str, NDArray[Any]]
-    if disk is not None:
-        arrays = dict(disk.arrays)
+    columns: SweepStore | InMemory
+    if store is not None:
+        columns = SweepStore(store, problem, criterion, labels, step)
     else:
-        arrays = {name: np.full((k, n), blank, dtype=dtype) for name, (dtype, blank) in ARRAYS.items()}
+        columns = InMemory(
+            {name: np.full((k, n), blank, dtype=dtype) for name, (dtype, blank) in ARRAYS.items()}
+        )
     plain = criterion.with_kind("index-ed")
     for start in range(0, n, chunk):
         stop = min(start + chunk, n)
-        if disk is not None and disk.is_done(start, stop):
+        if isinstance(columns, SweepStore) and columns.is_done(start, stop):
             progress(stop, n, "bases evaluated (resumed)")
             continue
         bases = space.bases(space.unravel(np.arange(start, stop)))
         for c, task in enumerate(tasks):
             ev = run(problem.robot, task, bases, plain)
-            for name, array in arrays.items():
-                array[c, start:stop] = getattr(ev, name)
+            columns.write(c, start, {name: getattr(ev, name) for name in ARRAYS})
             progress(start + (stop - start) * (c + 1) // k, n, "bases evaluated")
-        if disk is not None:
-            disk.finish(start, stop)
-    shape = (k, *space.shape)
-    return CostMaps(
-        space=space,
-        labels=labels,
-        wall_s=time.perf_counter() - t0,
-        **{name: array.reshape(shape) for name, array in arrays.items()},
-    )
+        if isinstance(columns, SweepStore):
+            columns.finish(start, stop)
+    return CostMaps(space=space, labels=labels, columns=columns, wall_s=time.perf_counter() - t0)

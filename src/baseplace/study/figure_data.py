@@ -3,6 +3,7 @@ base, the task's points, and a slice through the cost maps. Nothing here draws."
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -177,12 +178,15 @@ class SurfaceSlice:
     names : tuple of str
         The space's coordinate names.
     values_a, values_b : ndarray, shapes (na,) and (nb,)
-        The drawn coordinates' values [m].
+        The drawn coordinates' values [m]: every ``stride``-th of the space's.
     cost : ndarray, shape (na, nb)
         Cost on the slice; ``inf`` where infeasible.
     in_the_cell : ndarray of bool, shape (na, nb)
         Infeasible because of the cell (the pedestal's footprint or a collision) rather than
         reach or a limit.
+    stride : int
+        1, or for a plane of more than :data:`MAX_PLANE_BASES` bases the step between the bases
+        drawn along both coordinates (:func:`plane_lattice`).
     held : dict of int to float
         The other coordinates shown in a title (the position ones, and a yaw with several
         values), each at its held value; on the optimum's when the coordinate has several values.
@@ -197,9 +201,31 @@ class SurfaceSlice:
     values_b: FloatArray
     cost: FloatArray
     in_the_cell: NDArray[np.bool_]
+    stride: int
     held: dict[int, float]
     at_optimum: tuple[int, ...]
     markers: list[Marker]
+
+
+#: Bases of one plane a figure or the report draws at most (500 x 500): more than a figure has
+#: pixels for, and a report page of a 4-million-base plane took 55 MB (and the command 1.3 GB).
+MAX_PLANE_BASES = 250_000
+
+
+def plane_lattice(
+    n_a: int, n_b: int, keep_a: int, keep_b: int, max_bases: int | None = None
+) -> tuple[NDArray[np.int64], NDArray[np.int64], int]:
+    """The indices drawn of a plane of ``n_a x n_b`` bases: every one, or when there are more
+    than ``max_bases`` (:data:`MAX_PLANE_BASES`), every ``stride``-th along both coordinates, on
+    the lattice through index ``(keep_a, keep_b)`` (the optimum's, which stays drawn). Returns
+    rows, columns, stride."""
+    max_bases = max_bases or MAX_PLANE_BASES
+    stride = max(1, math.ceil(math.sqrt(n_a * n_b / max_bases)))
+    while (
+        math.ceil((n_a - keep_a % stride) / stride) * math.ceil((n_b - keep_b % stride) / stride) > max_bases
+    ):
+        stride += 1
+    return np.arange(keep_a % stride, n_a, stride), np.arange(keep_b % stride, n_b, stride), stride
 
 
 def plane_axes(space: SearchSpace) -> tuple[int, int] | None:
@@ -222,17 +248,13 @@ def surface_slice(
     axes = plane_axes(space)
     if axes is None:
         return None
-    cost, _ = maps.cost(criterion)
     a, b = axes
-    flat = int(np.argmin(cost))
-    fixed = list(np.unravel_index(flat, cost.shape)) if np.isfinite(cost.flat[flat]) else [0] * cost.ndim
-    index = tuple(slice(None) if i in axes else int(fixed[i]) for i in range(cost.ndim))
-    plane = cost[index]
-    reason = maps.any_reason().reshape(cost.shape)[index]
+    flat = maps.best_index(criterion)
+    fixed = [0] * space.dims if flat is None else [int(i) for i in np.unravel_index(flat, space.shape)]
+    rows, columns, stride = plane_lattice(space.shape[a], space.shape[b], fixed[a], fixed[b])
+    ((plane, reason),) = maps.planes(criterion, axes, [fixed], rows, columns)
     in_the_cell = (reason == Reason.FOOTPRINT) | (reason == Reason.COLLISION)
-    if a > b:
-        plane, in_the_cell = plane.T, in_the_cell.T
-    others = [i for i in range(cost.ndim) if i not in axes and (i < 3 or space.shape[i] > 1)]
+    others = [i for i in range(space.dims) if i not in axes and (i < 3 or space.shape[i] > 1)]
     held = {i: float(space.values[i][fixed[i]]) for i in others}
     shown = []
     for label, base in markers:
@@ -242,10 +264,11 @@ def surface_slice(
     return SurfaceSlice(
         axes=(a, b),
         names=tuple(space.names),
-        values_a=space.values[a],
-        values_b=space.values[b],
+        values_a=space.values[a][rows],
+        values_b=space.values[b][columns],
         cost=plane,
         in_the_cell=np.asarray(in_the_cell, dtype=np.bool_),
+        stride=stride,
         held=held,
         at_optimum=tuple(i for i in others if space.shape[i] > 1),
         markers=shown,

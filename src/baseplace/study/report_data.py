@@ -23,7 +23,7 @@ from ..search import SearchSpace
 from ..search.grid import DEFAULT_MAX_GRID
 from .cost_maps import CostMaps, cost_maps
 from .cycle import Cycle, cycle
-from .figure_data import plane_axes
+from .figure_data import plane_axes, plane_lattice
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote
 from .searches import Run, run_method
@@ -75,6 +75,10 @@ class CostMap:
         The two coordinates drawn (indices into ``names``).
     names : tuple of str
     values_a, values_b : ndarray, shapes (na,) and (nb,)
+        Every ``stride``-th value of the two coordinates.
+    stride : int
+        1, or for a plane of more bases than the map may hold the step between the bases kept
+        along both coordinates (:func:`~.figure_data.plane_lattice`, the optimum's kept).
     held_axes : tuple of int
         The coordinates with several values that each slice holds.
     slices : list of MapSlice
@@ -88,6 +92,7 @@ class CostMap:
     names: tuple[str, ...]
     values_a: FloatArray
     values_b: FloatArray
+    stride: int
     held_axes: tuple[int, ...]
     slices: list[MapSlice]
     optimum_slice: int
@@ -357,18 +362,26 @@ def _warnings(
 def distant_tie(maps: CostMaps, criterion: Criterion, best: FloatArray) -> tuple[FloatArray, float] | None:
     """The cheapest base within :data:`TIE_SHARE` of the optimum's cost that stands at least
     :data:`TIE_DISTANCE_M` from it: (base, its excess as a share)."""
-    cost, _ = maps.cost(criterion)
-    flat = cost.ravel()
-    lowest = float(flat.min())
-    if not math.isfinite(lowest) or lowest <= 0:
+    space = maps.space
+    flat = maps.best_index(criterion)
+    if flat is None:
         return None
-    near = np.flatnonzero(flat <= lowest * (1 + TIE_SHARE))
-    bases = maps.space.bases(maps.space.unravel(near))
-    far = np.linalg.norm(bases[:, :3] - best[:3], axis=1) >= TIE_DISTANCE_M
-    if not far.any():
+    (lowest,), _ = maps.at(criterion, [flat])
+    if lowest <= 0:
         return None
-    pick = near[far][np.argmin(flat[near[far]])]
-    return maps.space.bases(maps.space.unravel(np.int64(pick))), float(flat[pick] / lowest - 1)
+    pick, pick_cost = -1, math.inf  # the cheapest far one, the first in C order among equals
+    for block in maps.blocks(criterion):
+        near = np.flatnonzero(block.cost <= lowest * (1 + TIE_SHARE))
+        if not near.size:
+            continue
+        bases = space.bases(space.unravel(block.start + near))
+        far = near[np.linalg.norm(bases[:, :3] - best[:3], axis=1) >= TIE_DISTANCE_M]
+        if far.size and block.cost[far].min() < pick_cost:
+            i = far[np.argmin(block.cost[far])]
+            pick, pick_cost = block.start + int(i), float(block.cost[i])
+    if pick < 0:
+        return None
+    return space.bases(space.unravel(np.int64(pick))), pick_cost / lowest - 1
 
 
 def _format(space: SearchSpace, base: FloatArray) -> str:
@@ -386,38 +399,37 @@ def cost_map(
 ) -> CostMap:
     """The map under ``criterion`` as slices over :func:`~.figure_data.plane_axes`: one per value
     of every other coordinate with several values, at most ``max_slices`` of them and at most
-    ``max_bases`` bases in all (evenly spread, the optimum's always kept)."""
+    ``max_bases`` bases in all (evenly spread, the optimum's always kept; a plane of more bases
+    is thinned, :func:`~.figure_data.plane_lattice`)."""
     space = maps.space
     axes = plane_axes(space)
     if axes is None:
         raise ValueError("the space has no plane to map")
-    cost, _ = maps.cost(criterion)
-    reason = maps.any_reason().reshape(cost.shape)
     a, b = axes
     held_axes = tuple(i for i in range(space.dims) if i not in axes and space.shape[i] > 1)
     combos = list(itertools.product(*(range(space.shape[i]) for i in held_axes)))
-    flat = int(np.argmin(cost))
-    best = np.unravel_index(flat, cost.shape)
+    flat = maps.best_index(criterion)
+    best = np.unravel_index(0 if flat is None else flat, space.shape)
     best_combo = tuple(int(best[i]) for i in held_axes)
-    max_slices = max(1, min(max_slices, max_bases // (space.shape[a] * space.shape[b])))
+    rows, columns, stride = plane_lattice(
+        space.shape[a], space.shape[b], int(best[a]), int(best[b]), max_bases
+    )
+    max_slices = max(1, min(max_slices, max_bases // (len(rows) * len(columns))))
     keep = sorted(
         {*np.linspace(0, len(combos) - 1, min(max_slices, len(combos))).round().astype(int).tolist()}
         | {combos.index(best_combo)}
     )
     while len(keep) > max_slices:  # the optimum's slice made one too many: drop another
         keep.remove(next(k for k in keep if combos[k] != best_combo))
-    slices = []
+    indices = []
     for k in keep:
+        index = [0] * space.dims  # a coordinate with one value, or one of the plane's (ignored)
+        for j, i in enumerate(held_axes):
+            index[i] = combos[k][j]
+        indices.append(index)
+    slices = []
+    for k, (plane, why) in zip(keep, maps.planes(criterion, axes, indices, rows, columns), strict=True):
         combo = combos[k]
-        index: list[int | slice] = [slice(None)] * space.dims
-        for i in range(space.dims):
-            if i in held_axes:
-                index[i] = combo[held_axes.index(i)]
-            elif i not in axes:
-                index[i] = 0
-        plane, why = cost[tuple(index)], reason[tuple(index)]
-        if a > b:
-            plane, why = plane.T, why.T
         held = tuple(float(space.values[i][combo[j]]) for j, i in enumerate(held_axes))
         label = ", ".join(
             f"{space.names[i]} = {slice_value(space.names[i], v)}"
@@ -427,8 +439,9 @@ def cost_map(
     return CostMap(
         axes=(a, b),
         names=tuple(space.names),
-        values_a=space.values[a],
-        values_b=space.values[b],
+        values_a=space.values[a][rows],
+        values_b=space.values[b][columns],
+        stride=stride,
         held_axes=held_axes,
         slices=slices,
         optimum_slice=keep.index(combos.index(best_combo)),

@@ -166,36 +166,37 @@ def _stored_sweep(
     content = f"cost of {criterion.kind}, gamma {criterion.gamma!r}"
     disk = SweepStore(store, problem, criterion, ("auto",), step, COST, content)
     # reading ahead from the first step not on disk yet
-    resume = int(np.argmin(disk.done)) if not disk.done.all() else len(disk.done)
+    done = disk.done
+    resume = int(np.argmin(done)) if not done.all() else len(done)
     if remote is not None:
         objective = remote.grid_objective(problem, criterion, resume * step)
     else:
         objective = local_grid_objective(problem, criterion, resume * step)
-    cost = disk.arrays["cost"][0]
     history: list[float] = []
     calls = 0
+    flat, lowest = -1, float("inf")  # the best so far, the first in C order among equals
     for start in range(0, space.size, step):
         stop = min(start + step, space.size)
-        if not disk.is_done(start, stop):
-            cost[start:stop] = sanitize_costs(
-                objective(space.bases(space.unravel(np.arange(start, stop)))), stop - start
-            )
+        if done[start // step]:
+            cost = disk.read(start, stop)["cost"][0]
+        else:
+            cost = sanitize_costs(objective(space.bases(space.unravel(np.arange(start, stop)))), stop - start)
+            disk.write(0, start, {"cost": cost})
             calls += 1
             disk.finish(start, stop)
-        best = int(np.argmin(cost[:stop]))
-        history.append(float(cost[best]))
-        path.append(
-            space.bases(space.unravel(np.int64(best)))
-            if np.isfinite(cost[best])
-            else np.full(space.dims, np.nan)
-        )
+        best = int(np.argmin(cost))
+        if cost[best] < lowest:
+            flat, lowest = start + best, float(cost[best])
+        history.append(lowest)
+        path.append(space.bases(space.unravel(np.int64(flat))) if flat >= 0 else np.full(space.dims, np.nan))
         progress(len(history), -(-space.size // step), f"{stop} evaluations, best {history[-1]:.6g}")
-    flat = int(np.argmin(cost))
-    found = bool(np.isfinite(cost[flat]))
+    # the map as a read-only memory map of the store's file: nothing of it is held in memory
+    # unless it is read
+    cost_map = np.load(disk.folder / "cost.npy", mmap_mode="r")[0].reshape(space.shape)
     return build_result(
         space,
-        float(cost[flat]) if found else float("inf"),
-        flat if found else -1,
+        lowest,
+        flat,
         method="grid",
         seed=seed,
         started_s=started,
@@ -204,7 +205,7 @@ def _stored_sweep(
         evaluations=space.size,
         objective_calls=calls,
         message=f"all {space.size} grid points evaluated",
-        cost_map=np.array(cost, dtype=float).reshape(space.shape),
+        cost_map=cost_map,
     )
 
 

@@ -2,23 +2,31 @@
 resumes where it was stopped.
 
 A store is a folder: one ``.npy`` file per array of the maps, shape (configurations, bases),
-written through memory maps step by step; ``done.npy``, one flag per step, set only once the
-step's data is on disk; and ``manifest.json``, which says what the sweep is of (a fingerprint of
+written in place step by step; ``done.npy``, one flag per step, set only once the step's data is
+on disk; and ``manifest.json``, which says what the sweep is of (a fingerprint of
 the robot, the task, the space and the criterion's energy mode). A sweep killed at any moment
 (SIGINT, SIGTERM, SIGKILL) and run again on the same folder redoes at most the steps it was in,
 and ends with the maps of an uninterrupted run. A folder that holds a sweep of another problem
 is refused, never overwritten.
+
+The files are read and written by offset, never mapped into memory: the pages of a memory map
+stay in the process's resident memory once touched, so a sweep of 8 million bases held 1.5 GB.
+Reading a store goes block by block (:meth:`SweepStore.read`), and memory stays bounded whatever
+the size of the space.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.lib.format import open_memmap
+from numpy.typing import ArrayLike, NDArray
 
 from .. import __version__
 from ..model.task import Criterion
@@ -72,7 +80,7 @@ def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int, cont
 
 
 class SweepStore:
-    """The on-disk arrays of a cost-map sweep (see the module's notes).
+    """The on-disk arrays of a sweep (see the module's notes).
 
     Parameters
     ----------
@@ -85,6 +93,7 @@ class SweepStore:
         Bases per step.
     arrays : dict, optional
         Name -> (dtype, value of a base not evaluated yet) of the arrays; the maps' by default.
+        The files hold zeros where no step has been written: only the steps marked done are read.
     content : str
         What the arrays are, in the fingerprint: ``"maps"``, or the criterion whose cost they hold.
     """
@@ -103,6 +112,7 @@ class SweepStore:
         self.step = step
         self.size = problem.space.size
         self.steps = -(-self.size // step)
+        self.labels = labels
         manifest = {
             "format": FORMAT,
             "fingerprint": fingerprint(problem, criterion, step, content),
@@ -125,30 +135,122 @@ class SweepStore:
                     f"holds a sweep of another problem ({found.get('what', 'unknown')}); "
                     "give another folder or remove this one",
                 )
-            self.arrays = {name: open_memmap(self.folder / f"{name}.npy", mode="r+") for name in arrays}
-            self.done = open_memmap(self.folder / "done.npy", mode="r+")
-            if self.done.shape != (self.steps,) or any(a.shape != shape for a in self.arrays.values()):
-                raise InputError(str(self.folder), "", "the sweep's files are damaged; remove the folder")
+            try:
+                self.files = {name: _NpyFile.open(self.folder / f"{name}.npy", shape) for name in arrays}
+                self._done = _NpyFile.open(self.folder / "done.npy", (self.steps,))
+            except (OSError, ValueError):
+                raise InputError(
+                    str(self.folder), "", "the sweep's files are damaged; remove the folder"
+                ) from None
             return
         self.folder.mkdir(parents=True, exist_ok=True)
-        self.arrays = {}
-        for name, (dtype, blank) in arrays.items():
-            array = open_memmap(self.folder / f"{name}.npy", mode="w+", dtype=dtype, shape=shape)
-            array[:] = blank
-            array.flush()
-            self.arrays[name] = array
-        self.done = open_memmap(self.folder / "done.npy", mode="w+", dtype=np.bool_, shape=(self.steps,))
-        self.done[:] = False
-        self.done.flush()
+        self.files = {
+            name: _NpyFile.create(self.folder / f"{name}.npy", np.dtype(dtype), shape)
+            for name, (dtype, _) in arrays.items()
+        }
+        self._done = _NpyFile.create(self.folder / "done.npy", np.dtype(np.bool_), (self.steps,))
         atomic_write_text(path, json.dumps(manifest, indent=2) + "\n")  # last: the store is whole
+
+    @property
+    def done(self) -> NDArray[np.bool_]:
+        """Per step (steps,), whether its data is on disk."""
+        return self._done.read(0, 0, self.steps)
 
     def is_done(self, start: int, stop: int) -> bool:
         """Whether every step within bases ``[start, stop)`` is on disk."""
-        return bool(self.done[start // self.step : -(-stop // self.step)].all())
+        first, last = start // self.step, -(-stop // self.step)
+        return bool(self._done.read(0, first, last).all())
+
+    def write(self, row: int, start: int, values: Mapping[str, ArrayLike]) -> None:
+        """Write configuration ``row``'s values of bases ``[start, start + len)``, one 1-D array
+        per name of the store (all of them)."""
+        for name, file in self.files.items():
+            file.write(row, start, values[name])
+
+    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Every array's values at bases ``[start, stop)``, (configurations, stop - start) each,
+        read from the files (not mapped into memory, so a pass over a large store keeps only
+        this block)."""
+        return {name: file.read_rows(start, stop) for name, file in self.files.items()}
 
     def finish(self, start: int, stop: int) -> None:
-        """Flush bases ``[start, stop)`` (whole steps, or the tail), then mark their steps done."""
-        for array in self.arrays.values():
-            array.flush()
-        self.done[start // self.step : -(-stop // self.step)] = True
-        self.done.flush()
+        """Sync bases ``[start, stop)`` (whole steps, or the tail) to disk, then mark their steps
+        done."""
+        for file in self.files.values():
+            file.sync()
+        first, last = start // self.step, -(-stop // self.step)
+        self._done.write(0, first, np.ones(last - first, dtype=np.bool_))
+        self._done.sync()
+
+
+@dataclass(frozen=True)
+class _NpyFile:
+    """A ``.npy`` file of a C-ordered 1-D or 2-D array, read and written in place by offset
+    (a seek, then a read or a write): no memory map, whose pages would stay in the process's
+    resident memory."""
+
+    path: Path
+    dtype: np.dtype[Any]
+    shape: tuple[int, ...]
+    offset: int  # bytes of the header
+
+    @classmethod
+    def create(cls, path: Path, dtype: np.dtype[Any], shape: tuple[int, ...]) -> _NpyFile:
+        """A new file of zeros (sparse: nothing is written but the header)."""
+        header = {"descr": np.lib.format.dtype_to_descr(dtype), "fortran_order": False, "shape": shape}
+        with open(path, "wb") as fh:
+            np.lib.format.write_array_header_1_0(fh, header)
+            offset = fh.tell()
+            fh.truncate(offset + int(np.prod(shape)) * dtype.itemsize)
+        return cls(path, dtype, shape, offset)
+
+    @classmethod
+    def open(cls, path: Path, shape: tuple[int, ...]) -> _NpyFile:
+        """An existing file, checked to hold an array of ``shape`` (ValueError if not)."""
+        with open(path, "rb") as fh:
+            version = np.lib.format.read_magic(fh)
+            read_header = (
+                np.lib.format.read_array_header_1_0
+                if version == (1, 0)
+                else np.lib.format.read_array_header_2_0
+            )
+            found, fortran, dtype = read_header(fh)
+            offset = fh.tell()
+            size = os.fstat(fh.fileno()).st_size
+        if tuple(found) != shape or fortran or size != offset + int(np.prod(shape)) * dtype.itemsize:
+            raise ValueError(f"{path}: not an array of shape {shape}")
+        return cls(path, dtype, shape, offset)
+
+    @property
+    def _columns(self) -> int:
+        return self.shape[-1]
+
+    def _at(self, row: int, start: int) -> int:
+        return self.offset + (row * self._columns + start) * self.dtype.itemsize
+
+    def write(self, row: int, start: int, values: ArrayLike) -> None:
+        """Write ``values`` (1-D) into row ``row`` from column ``start`` on."""
+        data = np.ascontiguousarray(values, dtype=self.dtype).data.cast("B")
+        with open(self.path, "r+b") as fh:
+            fh.seek(self._at(row, start))
+            fh.write(data)
+
+    def read(self, row: int, start: int, stop: int) -> np.ndarray:
+        """Row ``row``'s values at columns ``[start, stop)``."""
+        out = np.empty(max(stop - start, 0), dtype=self.dtype)
+        with open(self.path, "rb") as fh:
+            fh.seek(self._at(row, start))
+            if fh.readinto(out.data.cast("B")) != out.nbytes:
+                raise OSError(f"{self.path}: shorter than its header says")
+        return out
+
+    def read_rows(self, start: int, stop: int) -> np.ndarray:
+        """Every row's values at columns ``[start, stop)``, (rows, stop - start)."""
+        rows = self.shape[0] if len(self.shape) == 2 else 1
+        return np.stack([self.read(row, start, stop) for row in range(rows)])
+
+    def sync(self) -> None:
+        """Put what was written on disk (it survives a killed process at once, a power cut from
+        here on)."""
+        with open(self.path, "rb") as fh:
+            os.fsync(fh.fileno())

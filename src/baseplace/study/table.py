@@ -138,7 +138,7 @@ def compare(
         Runs the exhaustive pass on that Dask cluster (the searches run here).
     store : path, optional
         A folder the exhaustive pass streams into, which a stopped run resumes from (see
-        :func:`~.cost_maps.cost_maps`); the maps are then memory maps of its files.
+        :func:`~.cost_maps.cost_maps`); the maps then read its files.
 
     Returns
     -------

@@ -78,7 +78,7 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
         write_json(out, "compare.json", document, written)
         written.append(str(atomic_write_text(out / "compare.txt", text + "\n")))
         written += compare_figures(tf, comparison, out)
-        del comparison  # its maps are memory maps of the sweep's files, no longer needed
+        del comparison  # its maps read the sweep's files, removed next
         shutil.rmtree(out / "compare.sweep", ignore_errors=True)
     emit(args, {**document, "files": written}, text + files_text(written))
     return 0

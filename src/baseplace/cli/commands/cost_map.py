@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import argparse
 import shutil
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 
 from ... import reports, study
-from ...io.files import atomic_save_npz
+from ...io.files import atomic_save_npz_blocks
 from ...model.task import Criterion
 from ..output import emit
 from .figures import surface_figure
@@ -38,35 +39,33 @@ def cmd_map(args: argparse.Namespace) -> int:
         progress = make_progress(args, "exhaustive map")
         maps = study.cost_maps(problem, criterion, progress, remote=remote, store=store)
         progress.done()
-    cost, choice = maps.cost(criterion)
     best_base, best_cost = maps.best(criterion)
     space = tf.space
     arrays: dict[str, Any] = {
         f"{name}_values": vals for name, vals in zip(space.names, space.values, strict=True)
     }
     arrays.update(
-        cost=cost,
-        feasible=maps.feasible.any(axis=0),
-        reason=maps.any_reason(),
-        configuration=np.where(np.isfinite(cost), choice, -1),
         configuration_labels=np.array(maps.labels),
-        index_ed_j=maps.take(maps.index_ed, choice),
-        energy_j=maps.take(maps.energy_j, choice),
-        absolute_work_j=maps.take(maps.absolute_work_j, choice),
-        critic_torque_nm=maps.take(maps.critic_torque_nm, choice),
         criterion=np.array(criterion.kind),
         gamma=np.array(criterion.gamma),
         human_base=tf.human_base(),
     )
-    written = [str(atomic_save_npz(out / "map.npz", **arrays))]
+    feasible = [0]
+    written = [
+        str(
+            atomic_save_npz_blocks(
+                out / "map.npz", space.shape, _per_base(maps, criterion, feasible), **arrays
+            )
+        )
+    ]
     markers = [("Human base", tf.human_base())]
     if np.all(np.isfinite(best_base)):
         markers.append(("Exhaustive optimum", best_base))
     written += surface_figure(tf, maps, criterion, cost_words(criterion), markers, out, "map")
     evaluations, wall_s = maps.evaluations, maps.wall_s
-    del maps  # memory maps of the sweep's files, whose data is in map.npz now
+    del maps  # they read the sweep's files, whose data is in map.npz now
     shutil.rmtree(store, ignore_errors=True)
-    feasible_share = float(np.isfinite(cost).mean())
+    feasible_share = feasible[0] / space.size
     document = {
         "task": task_summary(tf),
         "criterion": criterion.kind,
@@ -99,3 +98,23 @@ def cost_words(criterion: Criterion) -> str:
         "absolute-work": "absolute work [J]",
         "peak-torque": "max |tau_critic| [N m]",
     }.get(criterion.kind, f"PACS-T cost E_t·max|τ_critic|^{criterion.gamma:g} [J·(N m)^{criterion.gamma:g}]")
+
+
+def _per_base(
+    maps: study.CostMaps, criterion: Criterion, feasible: list[int]
+) -> Iterator[dict[str, np.ndarray]]:
+    """The per-base arrays of ``map.npz``, a block of bases at a time (so that a map of any size
+    is written in bounded memory); counts the feasible bases into ``feasible[0]``."""
+    for block in maps.blocks(criterion):
+        finite = np.isfinite(block.cost)
+        feasible[0] += int(finite.sum())
+        yield {
+            "cost": block.cost,
+            "feasible": np.asarray(block.columns["feasible"].any(axis=0)),
+            "reason": block.any_reason(),
+            "configuration": np.where(finite, block.choice, -1).astype(np.int64),
+            "index_ed_j": block.chosen("index_ed"),
+            "energy_j": block.chosen("energy_j"),
+            "absolute_work_j": block.chosen("absolute_work_j"),
+            "critic_torque_nm": block.chosen("critic_torque_nm"),
+        }

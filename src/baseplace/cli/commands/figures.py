@@ -173,6 +173,8 @@ def surface_figure(
         f"{names[i]} = {_shown(names[i], value)}" + (", the optimum's" if i in cut.at_optimum else "")
         for i, value in cut.held.items()
     ]
+    if cut.stride > 1:
+        held.append(f"one base in {cut.stride} along each axis")
     title = f"{tf.name}: {what} over the search space" + (f" ({'; '.join(held)})" if held else "")
 
     def marker_label(marker: study.Marker) -> str:

@@ -69,7 +69,7 @@ def report_and_print(
         f"{criterion.label} {rec['cost']:.6g} {criterion.unit}{saving} (found by {rec['found_by']})",
         *(f"Warning: {w}" for w in report.warnings),
     ]
-    del report  # its maps are memory maps of the sweep's files, no longer needed
+    del report  # its maps read the sweep's files, removed next
     shutil.rmtree(store, ignore_errors=True)
     if getattr(args, "open", False):
         webbrowser.open((out / "report.html").resolve().as_uri())
