@@ -253,3 +253,38 @@ def test_a_plane_too_large_for_a_page_or_figure_is_thinned_through_the_optimum()
     assert cut is not None and cut.stride == 4
     np.testing.assert_array_equal(cut.cost, only.cost)
     np.testing.assert_array_equal(cut.values_b, maps.space.values[1][columns])
+
+
+@pytest.mark.parametrize(
+    "names", [("energy_j", "critic_torque_nm"), ("index_ed", "absolute_work_j", "critic_torque_nm")]
+)
+@pytest.mark.parametrize("seed", range(4))
+def test_the_front_merged_block_by_block_is_the_front_of_all_pairs(seed: int, names: tuple[str, ...]) -> None:
+    from baseplace.study.fronts import OBJECTIVES, _exact_front, non_dominated
+
+    rng = np.random.default_rng(seed)
+    maps = _random_maps(rng, (9, 7, 3), 3)  # integer costs: many equal pairs
+    k = len(maps.labels)
+    whole = np.stack(
+        [np.where(maps.feasible.reshape(k, -1), getattr(maps, n).reshape(k, -1), np.nan) for n in names],
+        axis=-1,
+    ).reshape(-1, len(names))
+    expected = non_dominated(whole)
+    keys = [next(key for key, (attr, _) in OBJECTIVES.items() if attr == n) for n in names]
+    old = COST_MAPS.BLOCK_BASES
+    COST_MAPS.BLOCK_BASES = 17
+    try:
+        pairs, values = _exact_front(maps, keys, bp.Criterion())
+    finally:
+        COST_MAPS.BLOCK_BASES = old
+    np.testing.assert_array_equal(pairs, expected)
+    np.testing.assert_array_equal(values, whole[expected])
+
+
+def test_pareto_streams_its_sweep_and_leaves_no_folder(tmp_path: Path) -> None:
+    task = tmp_path / "task.yaml"
+    task.write_text(MINIMAL_TASK.replace("0.01", "0.1"))
+    out = tmp_path / "out"
+    assert main(["pareto", str(task), "--quiet", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir() if not p.name.startswith("pareto.")) == []
+    assert (out / "pareto.json").is_file() and not (out / "pareto.sweep").exists()

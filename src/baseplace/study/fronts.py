@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +19,7 @@ from numpy.typing import NDArray
 from ..evaluate import configurations
 from ..model.task import Criterion
 from ..search.grid import DEFAULT_MAX_GRID
-from .cost_maps import cost_maps
+from .cost_maps import CostMaps, cost_maps
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote
 
@@ -120,6 +121,30 @@ def non_dominated(values: NDArray[np.float64]) -> NDArray[np.intp]:
     return np.array(kept, dtype=np.intp)
 
 
+def _exact_front(
+    maps: CostMaps, names: Sequence[str], criterion: Criterion
+) -> tuple[NDArray[np.intp], FloatArray]:
+    """The front of every (base, configuration) pair of ``maps``, a block of bases at a time:
+    pair p = configuration * size + base, and its objectives (m, len(names)), as
+    :func:`non_dominated` of all the pairs at once gives them (a block's front, merged with the
+    front so far in the pairs' order, keeps the first of equal pairs)."""
+    size = maps.space.size
+    pairs = np.zeros(0, dtype=np.intp)
+    values = np.zeros((0, len(names)))
+    for block in maps.blocks(criterion):
+        feasible = block.columns["feasible"]
+        k, m = feasible.shape
+        columns = [np.where(feasible, block.columns[OBJECTIVES[n][0]], np.nan) for n in names]
+        candidates = np.concatenate(
+            [pairs, (np.arange(k)[:, None] * size + block.start + np.arange(m)).ravel()]
+        )
+        rows = np.concatenate([values, np.stack([c.ravel() for c in columns], axis=-1)])
+        order = np.argsort(candidates, kind="stable")
+        keep = order[non_dominated(rows[order])]
+        pairs, values = candidates[keep], rows[keep]
+    return pairs, values
+
+
 def pareto_front(
     problem: PlacementProblem,
     objectives: Sequence[str],
@@ -130,6 +155,7 @@ def pareto_front(
     seed: int | None = 0,
     progress: Progress = quiet,
     remote: Remote | None = None,
+    store: str | Path | None = None,
 ) -> Front:
     """The trade-off front of ``objectives`` over the problem's space and configurations.
 
@@ -150,6 +176,9 @@ def pareto_front(
     progress : callable, optional
     remote : Remote, optional
         The exhaustive pass on a Dask cluster (same front).
+    store : path, optional
+        A folder the exhaustive pass streams into (see :func:`~.cost_maps.cost_maps`): memory
+        stays bounded whatever the space's size, and a stopped run resumes there.
 
     Returns
     -------
@@ -159,20 +188,17 @@ def pareto_front(
     criterion = criterion or problem.criterion
     t0 = time.perf_counter()
     if problem.space.size <= max_grid:
-        maps = cost_maps(problem, criterion, progress, remote=remote)
-        k = len(maps.labels)
-        columns = [getattr(maps, OBJECTIVES[n][0]).reshape(k, -1) for n in names]
-        values = np.stack([np.where(maps.feasible.reshape(k, -1), c, np.nan) for c in columns], axis=-1)
-        flat_values = values.reshape(-1, len(names))  # pair p = configuration * size + base
-        keep = non_dominated(flat_values)
-        config, base = np.divmod(keep, problem.space.size)
+        maps = cost_maps(problem, criterion, progress, remote=remote, store=store)
+        size = problem.space.size
+        pairs, values = _exact_front(maps, names, criterion)
+        config, base = np.divmod(pairs, size)
         return Front(
             objectives=names,
             bases=problem.space.bases(problem.space.unravel(base)),
             configurations=tuple(maps.labels[c] for c in config),
-            values=flat_values[keep],
+            values=values,
             exact=True,
-            evaluations=k * problem.space.size,
+            evaluations=len(maps.labels) * size,
             wall_s=time.perf_counter() - t0,
             method="exhaustive",
         )

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +41,11 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     criterion = criterion_from_args(args, tf)
     check_reachable(args, problem, criterion)
     settings = search_settings(args, tf)
-    with study.connect(args.dask) as remote:
+    out = out_dir(args)
+    # an exact front's sweep streams to disk (into --out, where a stopped run resumes, or a
+    # temporary folder): memory stays bounded whatever the space's size
+    with study.connect(args.dask) as remote, tempfile.TemporaryDirectory() as scratch:
+        store = Path(scratch) / "pareto.sweep" if out is None else out / "pareto.sweep"
         progress = make_progress(args, "front")
         front = study.pareto_front(
             problem,
@@ -50,8 +56,10 @@ def cmd_pareto(args: argparse.Namespace) -> int:
             seed=settings["seed"],
             progress=progress,
             remote=remote,
+            store=store,
         )
         progress.done()
+        shutil.rmtree(store, ignore_errors=True)
     keys = [study.OBJECTIVES[n][0] for n in names]
     points = [
         {
@@ -73,7 +81,6 @@ def cmd_pareto(args: argparse.Namespace) -> int:
         "marked": [{"label": label, **record} for label, record in markers],
     }
     written: list[str] = []
-    out = out_dir(args)
     if out is not None:
         write_json(out, "pareto.json", document, written)
         written += _figure(tf, front, markers, keys, out)
