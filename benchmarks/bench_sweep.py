@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import resource
 import statistics
 import subprocess
@@ -105,8 +106,6 @@ def sweep(path: str, repeats: int, max_grid: int = 2_000_000) -> None:
 def map_memory(path: str, step_m: float, tmp: Path) -> None:
     """``baseplace map`` of ``examples/path`` with its x and y steps refined to ``step_m``, in a
     process of its own: its wall time and peak resident memory, the sweep streamed to disk."""
-    import os
-
     text = (ROOT / "examples" / path).read_text(encoding="utf-8")
     task = tmp / path
     task.write_text(text.replace(":0.01:", f":{step_m:g}:"), encoding="utf-8")
@@ -114,12 +113,14 @@ def map_memory(path: str, step_m: float, tmp: Path) -> None:
     command = [str(Path(sys.executable).with_name("baseplace")), "map", str(task), "--quiet"]
     command += ["--out", str(tmp / "out"), "--max-grid", str(bases)]
     start = time.perf_counter()
-    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(child.pid, 0)
-    wall = time.perf_counter() - start
-    child.returncode = os.waitstatus_to_exitcode(status)
-    if child.returncode:
-        raise SystemExit(f"baseplace map failed: {child.stderr.read().decode() if child.stderr else ''}")
+    with open(tmp / "stderr.txt", "w+b") as errors:  # a file, not a pipe: no wait on a full pipe
+        child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=errors)
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        child.returncode = os.waitstatus_to_exitcode(status)
+        if child.returncode:
+            errors.seek(0)
+            raise SystemExit(f"baseplace map failed: {errors.read().decode()}")
     name = f"baseplace map, {path} at {step_m:g} m"
     print(f"{name:38} {wall:9.3f} s  {bases:>13,} bases  peak RSS {usage.ru_maxrss / 1024:.0f} MB")
 

@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import math
 import sys
+import tempfile
 import zipfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import MINIMAL_TASK
+from helpers import COARSE_TASK, MINIMAL_TASK
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,11 +27,24 @@ from baseplace.search import SearchSpace
 from baseplace.study.figure_data import plane_lattice
 from baseplace.study.files import atomic_save_npz_blocks
 from baseplace.study.report_data import TIE_DISTANCE_M, TIE_SHARE, cost_map, distant_tie
-from baseplace.study.store import ARRAYS
+from baseplace.study.store import ARRAYS, BASE_BYTES
 
 ARM = bp.load_robot("paper-arm")
 TASK = bp.Task((bp.Move([1.2, 0.8, 0.6], [1.4, -0.6, 1.2], duration_s=1.0),))
 COST_MAPS = sys.modules["baseplace.study.cost_maps"]
+
+
+@contextmanager
+def blocks_of(bases: int, configurations: int) -> Iterator[None]:
+    """Blocks of ``bases`` bases for maps of ``configurations``, for the ``with`` statement."""
+    old = COST_MAPS.BLOCK_BYTES
+    COST_MAPS.BLOCK_BYTES = bases * configurations * BASE_BYTES
+    try:
+        yield
+    finally:
+        COST_MAPS.BLOCK_BYTES = old
+
+
 FIGURE_DATA = sys.modules["baseplace.study.figure_data"]
 
 
@@ -78,9 +94,7 @@ def test_blocks_give_what_the_whole_arrays_give(
     maps = _random_maps(rng, shape, k)
     criterion = CRITERIA[which]
     cost, choice, reason = _whole(maps, criterion)
-    old = COST_MAPS.BLOCK_BASES
-    COST_MAPS.BLOCK_BASES = block  # many blocks, one base at a time up to the whole map
-    try:
+    with blocks_of(block, k):  # many blocks, one base at a time up to the whole map
         got = list(maps.blocks(criterion))
         assert [b.start for b in got] == list(range(0, maps.space.size, block))
         np.testing.assert_array_equal(np.concatenate([b.cost for b in got]), cost.ravel())
@@ -100,8 +114,6 @@ def test_blocks_give_what_the_whole_arrays_give(
         ((plane, why),) = maps.planes(criterion, (0, 1), [held])
         np.testing.assert_array_equal(plane, cost[:, :, held[2]])
         np.testing.assert_array_equal(why, reason[:, :, held[2]])
-    finally:
-        COST_MAPS.BLOCK_BASES = old
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -117,12 +129,8 @@ def test_the_distant_tie_read_by_blocks_is_the_one_of_the_whole_map(seed: int) -
     ok = (flat <= lowest * (1 + TIE_SHARE)) & (
         np.linalg.norm(bases[:, :3] - best[:3], axis=1) >= TIE_DISTANCE_M
     )
-    old = COST_MAPS.BLOCK_BASES
-    COST_MAPS.BLOCK_BASES = 10
-    try:
+    with blocks_of(10, 2):
         tie = distant_tie(maps, criterion, best)
-    finally:
-        COST_MAPS.BLOCK_BASES = old
     if not ok.any():
         assert tie is None
     else:
@@ -165,13 +173,14 @@ def test_an_npz_written_by_blocks_is_what_savez_writes(tmp_path: Path) -> None:
     path = atomic_save_npz_blocks(
         tmp_path / "m.npz", shape, pieces, labels=np.array(["a", "b"]), gamma=np.array(2.0)
     )
-    with np.load(path) as data:
-        assert data.files == ["labels", "gamma", "cost", "flags"]
-        np.testing.assert_array_equal(data["cost"], cost)
-        np.testing.assert_array_equal(data["flags"], flags)
-        assert (
-            data["flags"].dtype == np.bool_ and data["labels"].tolist() == ["a", "b"] and data["gamma"] == 2.0
-        )
+    np.savez_compressed(
+        tmp_path / "reference.npz", labels=np.array(["a", "b"]), gamma=np.array(2.0), cost=cost, flags=flags
+    )
+    with np.load(path) as data, np.load(tmp_path / "reference.npz") as reference:
+        assert data.files == reference.files == ["labels", "gamma", "cost", "flags"]
+        for name in reference.files:
+            assert data[name].dtype == reference[name].dtype and data[name].shape == reference[name].shape
+            np.testing.assert_array_equal(data[name], reference[name])
     assert zipfile.is_zipfile(path) and not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
 
 
@@ -189,7 +198,7 @@ def test_map_read_by_blocks_writes_the_whole_maps_arrays(
     """``map.npz`` from many small blocks: every array as from the whole maps in memory."""
     task = tmp_path / "task.yaml"
     task.write_text(MINIMAL_TASK)
-    monkeypatch.setattr(COST_MAPS, "BLOCK_BASES", 1_000)
+    monkeypatch.setattr(COST_MAPS, "BLOCK_BYTES", 1_000 * 4 * BASE_BYTES)
     assert main(["map", str(task), "--quiet", "--out", str(tmp_path / "out")]) == 0
     tf = load_task_file(task)
     maps = study.cost_maps(tf.problem)
@@ -203,12 +212,35 @@ def test_map_read_by_blocks_writes_the_whole_maps_arrays(
         for key, name in (
             ("index_ed_j", "index_ed"),
             ("energy_j", "energy_j"),
+            ("absolute_work_j", "absolute_work_j"),
             ("critic_torque_nm", "critic_torque_nm"),
         ):
             np.testing.assert_array_equal(
                 data[key], np.take_along_axis(getattr(maps, name), choice[None], 0)[0]
             )
+            assert data[key].dtype == np.float64
         assert data["cost"].shape == tf.space.shape and np.isfinite(data["cost"]).any()
+        assert (
+            data["feasible"].dtype == np.bool_
+            and data["reason"].dtype == data["configuration"].dtype == np.int64
+        )
+        assert set(data.files) == {
+            "x_values",
+            "y_values",
+            "z_values",
+            "configuration_labels",
+            "criterion",
+            "gamma",
+            "human_base",
+            "cost",
+            "feasible",
+            "reason",
+            "configuration",
+            "index_ed_j",
+            "energy_j",
+            "absolute_work_j",
+            "critic_torque_nm",
+        }
 
 
 @settings(max_examples=200, deadline=None)
@@ -227,6 +259,11 @@ def test_a_thinned_plane_keeps_the_optimum_and_its_size(
     )
     if n_a * n_b <= max_bases:
         assert stride == 1
+    elif stride > 1:  # not thinned more than needed: one step less would hold too many
+        fewer = len(range(keep_a % (stride - 1), n_a, stride - 1)) * len(
+            range(keep_b % (stride - 1), n_b, stride - 1)
+        )
+        assert fewer > max_bases
 
 
 def test_a_plane_too_large_for_a_page_or_figure_is_thinned_through_the_optimum() -> None:
@@ -271,20 +308,113 @@ def test_the_front_merged_block_by_block_is_the_front_of_all_pairs(seed: int, na
     ).reshape(-1, len(names))
     expected = non_dominated(whole)
     keys = [next(key for key, (attr, _) in OBJECTIVES.items() if attr == n) for n in names]
-    old = COST_MAPS.BLOCK_BASES
-    COST_MAPS.BLOCK_BASES = 17
-    try:
-        pairs, values = _exact_front(maps, keys, bp.Criterion())
-    finally:
-        COST_MAPS.BLOCK_BASES = old
+    with blocks_of(17, 3):
+        pairs, values = _exact_front(maps, keys)
     np.testing.assert_array_equal(pairs, expected)
     np.testing.assert_array_equal(values, whole[expected])
 
 
-def test_pareto_streams_its_sweep_and_leaves_no_folder(tmp_path: Path) -> None:
+def test_pareto_streams_its_sweep_and_leaves_no_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     task = tmp_path / "task.yaml"
-    task.write_text(MINIMAL_TASK.replace("0.01", "0.1"))
+    task.write_text(COARSE_TASK)
     out = tmp_path / "out"
     assert main(["pareto", str(task), "--quiet", "--out", str(out)]) == 0
-    assert sorted(p.name for p in out.iterdir() if not p.name.startswith("pareto.")) == []
     assert (out / "pareto.json").is_file() and not (out / "pareto.sweep").exists()
+    # without --out, in a temporary folder, removed at the end
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "scratch"))
+    (tmp_path / "scratch").mkdir()
+    assert main(["pareto", str(task), "--quiet"]) == 0
+    assert list((tmp_path / "scratch").iterdir()) == []
+
+
+def test_a_stopped_front_resumes_from_its_sweep(tmp_path: Path) -> None:
+    problem = bp.PlacementProblem(
+        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
+    )
+    steps: list[int] = []
+
+    def stop_after_a_pass(done: int, total: int, note: str) -> None:
+        steps.append(done)
+        if len(steps) == 6:  # in the second pass (of 4 configurations each)
+            raise KeyboardInterrupt
+
+    monkeypatch_pass = sys.modules["baseplace.study.cost_maps"]
+    old = monkeypatch_pass.READ_AHEAD_STEPS
+    monkeypatch_pass.READ_AHEAD_STEPS = 1  # a pass per step: the first is on disk when it stops
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            study.pareto_front(
+                problem, ["energy", "critic-torque"], progress=stop_after_a_pass, store=tmp_path / "s"
+            )
+        done = np.load(tmp_path / "s" / "done.npy")
+        assert done.any() and not done.all()
+        notes: list[str] = []
+        resumed = study.pareto_front(
+            problem,
+            ["energy", "critic-torque"],
+            progress=lambda d, t, n: notes.append(n),
+            store=tmp_path / "s",
+        )
+    finally:
+        monkeypatch_pass.READ_AHEAD_STEPS = old
+    whole = study.pareto_front(problem, ["energy", "critic-torque"])
+    assert "bases evaluated (resumed)" in notes
+    np.testing.assert_array_equal(resumed.bases, whole.bases)
+    np.testing.assert_array_equal(resumed.values, whole.values)
+    assert resumed.configurations == whole.configurations
+
+
+def test_a_store_whose_unfinished_steps_hold_nan_resumes(tmp_path: Path) -> None:
+    """Stores written by earlier versions filled the steps not done with NaN, not zeros."""
+    problem = bp.PlacementProblem(
+        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
+    )
+    calls: list[str] = []
+
+    def stop(done: int, total: int, note: str) -> None:
+        calls.append(note)
+        if len(calls) == 6:
+            raise KeyboardInterrupt
+
+    module = sys.modules["baseplace.study.cost_maps"]
+    old = module.READ_AHEAD_STEPS
+    module.READ_AHEAD_STEPS = 1
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            study.cost_maps(problem, progress=stop, store=tmp_path / "s")
+        done = np.load(tmp_path / "s" / "done.npy")
+        assert done.tolist() == [True, False]
+        for name in ("index_ed", "energy_j", "absolute_work_j", "critic_torque_nm"):
+            array = np.lib.format.open_memmap(tmp_path / "s" / f"{name}.npy", mode="r+")
+            array[:, 16_384:] = np.nan  # the old blank, past the first step
+            array.flush()
+            del array
+        resumed = study.cost_maps(problem, store=tmp_path / "s")
+    finally:
+        module.READ_AHEAD_STEPS = old
+    whole = study.cost_maps(problem)
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(resumed, name), getattr(whole, name), err_msg=name)
+
+
+def test_a_stores_blocks_across_their_edges_give_the_whole_maps(tmp_path: Path) -> None:
+    problem = bp.PlacementProblem(
+        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.05:1", "y": "-1:0.05:1", "z": "0:0.1:0.2"})
+    )
+    stored = study.cost_maps(problem, store=tmp_path / "s")
+    criterion = bp.Criterion("pacs-t", gamma=1.0)
+    cost, _, reason = _whole(study.cost_maps(problem), criterion)
+    rng = np.random.default_rng(0)
+    with blocks_of(37, 4):  # blocks that end inside rows and planes
+        picks = rng.integers(0, problem.space.size, size=50)
+        got_cost, got_reason = stored.at(criterion, picks)
+        np.testing.assert_array_equal(got_cost, cost.ravel()[picks])
+        np.testing.assert_array_equal(got_reason, reason.ravel()[picks])
+        ((plane, why),) = stored.planes(criterion, (0, 1), [[0, 0, 2]])
+        np.testing.assert_array_equal(plane, cost[:, :, 2])
+        np.testing.assert_array_equal(why, reason[:, :, 2])
+        assert stored.best_index(criterion) == int(np.argmin(cost))
+    with pytest.raises(IndexError):
+        stored.at(criterion, [problem.space.size])

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Protocol
@@ -17,35 +17,53 @@ from ..model.task import Criterion
 from ..search import SearchSpace
 from .problem import FloatArray, PlacementProblem, Progress, quiet
 from .remote import READ_AHEAD_STEPS, Remote, local_evaluator, sweep_chunk
-from .store import ARRAYS, SweepStore
+from .store import ARRAYS, BASE_BYTES, SweepStore
 
-#: Bases per block when a pass reads the maps (:meth:`CostMaps.blocks`): with the UR's 8
-#: configurations about 20 MB of the store at a time.
-BLOCK_BASES = 65_536
+#: Bytes of the maps' arrays one block holds when a pass reads them (:meth:`CostMaps.blocks`):
+#: 102,000 bases of the paper arm's 4 configurations, 8,500 of a 7-joint arm's 48.
+BLOCK_BYTES = 16 * 2**20
 
 
 class Columns(Protocol):
     """Where the maps' arrays are: in memory, or a :class:`~.store.SweepStore` on disk."""
 
-    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        """Every array at bases ``[start, stop)``, (configurations, stop - start) each."""
+    def read(self, start: int, stop: int, names: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+        """Arrays ``names`` (every one by default) at bases ``[start, stop)``, (configurations,
+        stop - start) each."""
+        ...
+
+    def write(self, row: int, start: int, values: Mapping[str, ArrayLike]) -> None:
+        """Configuration ``row``'s values from base ``start`` on, one 1-D array per name."""
+        ...
+
+    def is_done(self, start: int, stop: int) -> bool:
+        """Whether bases ``[start, stop)`` hold a finished sweep's values already."""
+        ...
+
+    def finish(self, start: int, stop: int) -> None:
+        """Mark bases ``[start, stop)`` written."""
         ...
 
 
 @dataclass(frozen=True)
 class InMemory:
-    """The maps' arrays in memory, (configurations, bases) each."""
+    """The maps' arrays in memory, (configurations, bases) each (see :class:`Columns`)."""
 
     arrays: dict[str, np.ndarray]
 
-    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        return {name: array[:, start:stop] for name, array in self.arrays.items()}
+    def read(self, start: int, stop: int, names: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+        return {name: self.arrays[name][:, start:stop] for name in names or self.arrays}
 
-    def write(self, row: int, start: int, values: dict[str, np.ndarray]) -> None:
-        """Configuration ``row``'s values from base ``start`` on, one 1-D array per name."""
+    def write(self, row: int, start: int, values: Mapping[str, ArrayLike]) -> None:
         for name, array in self.arrays.items():
-            values_of = values[name]
+            values_of = np.asarray(values[name])
             array[row, start : start + len(values_of)] = values_of
+
+    def is_done(self, start: int, stop: int) -> bool:
+        return False  # nothing survives a stopped run in memory
+
+    def finish(self, start: int, stop: int) -> None:
+        pass
 
 
 @dataclass(frozen=True)
@@ -134,8 +152,14 @@ class CostMaps:
     def evaluations(self) -> int:
         return self.space.size
 
+    @property
+    def block_bases(self) -> int:
+        """Bases per block of :meth:`blocks`: :data:`BLOCK_BYTES` of the maps' arrays."""
+        return max(1, BLOCK_BYTES // (len(self.labels) * BASE_BYTES))
+
     def _whole(self, name: str) -> np.ndarray:
-        return self.columns.read(0, self.space.size)[name].reshape(len(self.labels), *self.space.shape)
+        whole = self.columns.read(0, self.space.size, [name])[name]
+        return whole.reshape(len(self.labels), *self.space.shape)
 
     @property
     def feasible(self) -> NDArray[np.bool_]:
@@ -167,13 +191,25 @@ class CostMaps:
         """(k, *space.shape), the whole map; NaN where infeasible."""
         return self._whole("critic_torque_nm")
 
-    def blocks(self, criterion: Criterion, size: int | None = None) -> Iterator[MapBlock]:
-        """The maps under ``criterion``, ``size`` (:data:`BLOCK_BASES`) bases at a time in flat
-        (C) order."""
-        size = size or BLOCK_BASES
+    def reads(self, names: Sequence[str] | None = None) -> Iterator[tuple[int, int, dict[str, np.ndarray]]]:
+        """The maps' arrays ``names`` (every one by default), a block of :attr:`block_bases` at a
+        time in flat (C) order.
+
+        Yields
+        ------
+        start, stop : int
+            The block's flat indices ``[start, stop)``.
+        columns : dict of str to ndarray, shape (k, stop - start)
+        """
+        size = self.block_bases
         for start in range(0, self.space.size, size):
             stop = min(start + size, self.space.size)
-            columns = self.columns.read(start, stop)
+            yield start, stop, self.columns.read(start, stop, names)
+
+    def blocks(self, criterion: Criterion) -> Iterator[MapBlock]:
+        """The maps under ``criterion``, a block of :attr:`block_bases` at a time in flat (C)
+        order (:class:`MapBlock`)."""
+        for start, stop, columns in self.reads():
             yield MapBlock(start, stop, *_under(criterion, columns), columns)
 
     def cost(self, criterion: Criterion) -> tuple[FloatArray, NDArray[np.intp]]:
@@ -184,8 +220,8 @@ class CostMaps:
         return cost, np.concatenate([b.choice for b in parts]).reshape(self.space.shape)
 
     def best_index(self, criterion: Criterion) -> int | None:
-        """The flat index of the optimum (the first in C order among equals); None when no base
-        is feasible. Reads the maps a block at a time."""
+        """The flat index (C order) of the optimum under ``criterion``, the first among equals;
+        None when no base is feasible. Reads the maps a block at a time."""
         best, best_cost = None, np.inf
         for block in self.blocks(criterion):
             i = int(np.argmin(block.cost))
@@ -202,13 +238,27 @@ class CostMaps:
         return self.space.bases(self.space.unravel(np.int64(flat))), float(cost[0])
 
     def at(self, criterion: Criterion, flat: ArrayLike) -> tuple[FloatArray, NDArray[np.int64]]:
-        """The cost and :meth:`MapBlock.any_reason` at the bases of flat indices ``flat`` (any
-        shape), reading only the blocks that hold them."""
+        """The cost under ``criterion`` and :meth:`MapBlock.any_reason` at some bases, reading only
+        the blocks that hold them.
+
+        Parameters
+        ----------
+        criterion : Criterion
+        flat : array-like of int, any shape
+            Flat indices (C order) of bases of the space.
+
+        Returns
+        -------
+        cost : ndarray, shape of ``flat``
+        reason : ndarray of int, shape of ``flat``
+        """
         where = np.asarray(flat, dtype=np.int64)
+        if where.size and not (0 <= where.min() and where.max() < self.space.size):
+            raise IndexError(f"flat indices must be within [0, {self.space.size})")
         order = np.argsort(where.ravel(), kind="stable")
         wanted = where.ravel()[order]
         cost, reason = np.empty(wanted.size), np.empty(wanted.size, dtype=np.int64)
-        size = BLOCK_BASES
+        size = self.block_bases
         for first in np.unique(wanted // size):
             lo, hi = np.searchsorted(wanted, [first * size, (first + 1) * size])
             start = int(first) * size
@@ -227,10 +277,24 @@ class CostMaps:
         rows: ArrayLike | None = None,
         columns: ArrayLike | None = None,
     ) -> list[tuple[FloatArray, NDArray[np.int64]]]:
-        """Slices of the maps over coordinates ``axes = (a, b)``: for each index tuple of
-        ``held`` (one index per coordinate of the space; those of ``axes`` are ignored), the cost
-        and :meth:`MapBlock.any_reason` at the indices ``rows`` of coordinate a and ``columns``
-        of coordinate b (every one by default), (len(rows), len(columns)) each; in one pass."""
+        """Slices of the maps over two coordinates, in one pass over the blocks that hold them.
+
+        Parameters
+        ----------
+        criterion : Criterion
+        axes : tuple of int
+            The coordinates ``(a, b)`` of the planes.
+        held : sequence of index tuples
+            One plane per tuple: an index per coordinate of the space (those of ``axes`` are
+            ignored).
+        rows, columns : array-like of int, optional
+            The indices of coordinates a and b in the planes; every one by default.
+
+        Returns
+        -------
+        list of (cost, reason)
+            Per plane the cost and :meth:`MapBlock.any_reason`, (len(rows), len(columns)) each.
+        """
         shape = self.space.shape
         a, b = axes
         rows = np.arange(shape[a]) if rows is None else np.asarray(rows, dtype=np.int64)
@@ -318,7 +382,7 @@ def cost_maps(
     plain = criterion.with_kind("index-ed")
     for start in range(0, n, chunk):
         stop = min(start + chunk, n)
-        if isinstance(columns, SweepStore) and columns.is_done(start, stop):
+        if columns.is_done(start, stop):
             progress(stop, n, "bases evaluated (resumed)")
             continue
         bases = space.bases(space.unravel(np.arange(start, stop)))
@@ -326,6 +390,5 @@ def cost_maps(
             ev = run(problem.robot, task, bases, plain)
             columns.write(c, start, {name: getattr(ev, name) for name in ARRAYS})
             progress(start + (stop - start) * (c + 1) // k, n, "bases evaluated")
-        if isinstance(columns, SweepStore):
-            columns.finish(start, stop)
+        columns.finish(start, stop)
     return CostMaps(space=space, labels=labels, columns=columns, wall_s=time.perf_counter() - t0)

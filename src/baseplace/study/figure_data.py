@@ -220,10 +220,12 @@ def plane_lattice(
     the lattice through index ``(keep_a, keep_b)`` (the optimum's, which stays drawn). Returns
     rows, columns, stride."""
     max_bases = max_bases or MAX_PLANE_BASES
-    stride = max(1, math.ceil(math.sqrt(n_a * n_b / max_bases)))
-    while (
-        math.ceil((n_a - keep_a % stride) / stride) * math.ceil((n_b - keep_b % stride) / stride) > max_bases
-    ):
+    stride = 1  # the smallest that fits: a few steps, about the square root of the excess
+
+    def drawn(step: int) -> int:
+        return math.ceil((n_a - keep_a % step) / step) * math.ceil((n_b - keep_b % step) / step)
+
+    while drawn(stride) > max_bases:
         stride += 1
     return np.arange(keep_a % stride, n_a, stride), np.arange(keep_b % stride, n_b, stride), stride
 

@@ -51,6 +51,7 @@ def atomic_save_npz_blocks(
     path: str | os.PathLike[str],
     shape: tuple[int, ...],
     blocks: Iterable[Mapping[str, np.ndarray]],
+    scratch: str | os.PathLike[str] | None = None,
     **arrays: Any,
 ) -> Path:
     """``numpy.savez_compressed`` of ``arrays`` and of arrays of ``shape`` given block by block,
@@ -64,12 +65,22 @@ def atomic_save_npz_blocks(
     blocks : iterable of mappings of str to 1-D arrays
         Consecutive pieces of the arrays in C order, the same names in each; together each
         array's pieces have ``prod(shape)`` values.
+    scratch : path, optional
+        A folder for the blocks' values before they go into the file (the target's folder by
+        default): give one that is removed after an interrupted run.
     **arrays
         Arrays written whole, before the others.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    pieces = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
+    room = target.parent if scratch is None else Path(scratch)
+    room.mkdir(parents=True, exist_ok=True)
+    pieces = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=room))
     try:
         dtypes: dict[str, np.dtype[Any]] = {}
         for block in blocks:  # each array's values, in order, to a file of its own

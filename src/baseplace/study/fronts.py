@@ -121,9 +121,7 @@ def non_dominated(values: NDArray[np.float64]) -> NDArray[np.intp]:
     return np.array(kept, dtype=np.intp)
 
 
-def _exact_front(
-    maps: CostMaps, names: Sequence[str], criterion: Criterion
-) -> tuple[NDArray[np.intp], FloatArray]:
+def _exact_front(maps: CostMaps, names: Sequence[str]) -> tuple[NDArray[np.intp], FloatArray]:
     """The front of every (base, configuration) pair of ``maps``, a block of bases at a time:
     pair p = configuration * size + base, and its objectives (m, len(names)), as
     :func:`non_dominated` of all the pairs at once gives them (a block's front, merged with the
@@ -131,14 +129,13 @@ def _exact_front(
     size = maps.space.size
     pairs = np.zeros(0, dtype=np.intp)
     values = np.zeros((0, len(names)))
-    for block in maps.blocks(criterion):
-        feasible = block.columns["feasible"]
+    wanted = ["feasible", *(OBJECTIVES[n][0] for n in names)]
+    for start, _, columns in maps.reads(wanted):
+        feasible = columns["feasible"]
         k, m = feasible.shape
-        columns = [np.where(feasible, block.columns[OBJECTIVES[n][0]], np.nan) for n in names]
-        candidates = np.concatenate(
-            [pairs, (np.arange(k)[:, None] * size + block.start + np.arange(m)).ravel()]
-        )
-        rows = np.concatenate([values, np.stack([c.ravel() for c in columns], axis=-1)])
+        objectives = [np.where(feasible, columns[OBJECTIVES[n][0]], np.nan).ravel() for n in names]
+        candidates = np.concatenate([pairs, (np.arange(k)[:, None] * size + start + np.arange(m)).ravel()])
+        rows = np.concatenate([values, np.stack(objectives, axis=-1)])
         order = np.argsort(candidates, kind="stable")
         keep = order[non_dominated(rows[order])]
         pairs, values = candidates[keep], rows[keep]
@@ -190,7 +187,7 @@ def pareto_front(
     if problem.space.size <= max_grid:
         maps = cost_maps(problem, criterion, progress, remote=remote, store=store)
         size = problem.space.size
-        pairs, values = _exact_front(maps, names, criterion)
+        pairs, values = _exact_front(maps, names)
         config, base = np.divmod(pairs, size)
         return Front(
             objectives=names,

@@ -23,7 +23,7 @@ from ..search import SearchSpace
 from ..search.grid import DEFAULT_MAX_GRID
 from .cost_maps import CostMaps, cost_maps
 from .cycle import Cycle, cycle
-from .figure_data import plane_axes, plane_lattice
+from .figure_data import MAX_PLANE_BASES, plane_axes, plane_lattice
 from .problem import FloatArray, InputError, PlacementProblem, Progress, quiet
 from .remote import Remote
 from .searches import Run, run_method
@@ -37,10 +37,10 @@ LIMIT_SHARE = 0.95
 #: joint 1's angles).
 TIE_SHARE = 0.01
 TIE_DISTANCE_M = 0.2
-#: The most slices of the cost map the report holds, and the most bases in all of them (a page
-#: stays a few MB); the optimum's slice is always among them.
+#: The most slices of the cost map the report holds (their bases are at most
+#: :data:`~.figure_data.MAX_PLANE_BASES` in all, so that a page stays a few MB); the optimum's slice
+#: is always among them.
 MAX_SLICES = 48
-MAX_MAP_BASES = 250_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -395,12 +395,13 @@ def slice_value(name: str, value: float) -> str:
 
 
 def cost_map(
-    maps: CostMaps, criterion: Criterion, max_slices: int = MAX_SLICES, max_bases: int = MAX_MAP_BASES
+    maps: CostMaps, criterion: Criterion, max_slices: int = MAX_SLICES, max_bases: int | None = None
 ) -> CostMap:
     """The map under ``criterion`` as slices over :func:`~.figure_data.plane_axes`: one per value
     of every other coordinate with several values, at most ``max_slices`` of them and at most
-    ``max_bases`` bases in all (evenly spread, the optimum's always kept; a plane of more bases
-    is thinned, :func:`~.figure_data.plane_lattice`)."""
+    ``max_bases`` (:data:`~.figure_data.MAX_PLANE_BASES`) bases in all (evenly spread, the
+    optimum's always kept; a plane of more bases is thinned, :func:`~.figure_data.plane_lattice`)."""
+    max_bases = max_bases or MAX_PLANE_BASES
     space = maps.space
     axes = plane_axes(space)
     if axes is None:

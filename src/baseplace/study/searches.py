@@ -159,7 +159,8 @@ def _stored_sweep(
 ) -> SearchResult:
     """The exhaustive search, its cost streamed into ``store`` step by step (a stopped run
     resumes there): the same optimum, cost map, history and best-so-far ``path`` (appended to)
-    as the search in memory, ties to the first base in C order."""
+    as the search in memory, ties to the first base in C order; the cost map is a read-only
+    memory map of the store's file, of which nothing is resident until it is read."""
     started = time.perf_counter()
     space: SearchSpace = problem.space
     step = sweep_chunk(problem.robot, problem.task)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,7 +34,8 @@ from .files import atomic_write_text
 from .problem import InputError, PlacementProblem
 
 FORMAT = 1
-#: The arrays of the maps, with their dtypes and the value of a base not evaluated yet.
+#: The arrays of the maps, with their dtypes and the value of a base not evaluated yet in
+#: memory (a store's files hold zeros there: only the steps marked done are read).
 ARRAYS: dict[str, tuple[type, Any]] = {
     "feasible": (np.bool_, False),
     "reason": (np.int64, 0),
@@ -43,6 +44,8 @@ ARRAYS: dict[str, tuple[type, Any]] = {
     "absolute_work_j": (np.float64, np.nan),
     "critic_torque_nm": (np.float64, np.nan),
 }
+#: Bytes of the maps' arrays per base and configuration.
+BASE_BYTES = sum(np.dtype(dtype).itemsize for dtype, _ in ARRAYS.values())
 
 
 def fingerprint(problem: PlacementProblem, criterion: Criterion, step: int, content: str = "maps") -> str:
@@ -112,7 +115,6 @@ class SweepStore:
         self.step = step
         self.size = problem.space.size
         self.steps = -(-self.size // step)
-        self.labels = labels
         manifest = {
             "format": FORMAT,
             "fingerprint": fingerprint(problem, criterion, step, content),
@@ -167,11 +169,11 @@ class SweepStore:
         for name, file in self.files.items():
             file.write(row, start, values[name])
 
-    def read(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        """Every array's values at bases ``[start, stop)``, (configurations, stop - start) each,
-        read from the files (not mapped into memory, so a pass over a large store keeps only
-        this block)."""
-        return {name: file.read_rows(start, stop) for name, file in self.files.items()}
+    def read(self, start: int, stop: int, names: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+        """Arrays ``names`` (every one by default) at bases ``[start, stop)``, (configurations,
+        stop - start) each, read from the files (not mapped into memory, so a pass over a large
+        store holds only this block)."""
+        return {name: self.files[name].read_rows(start, stop) for name in names or self.files}
 
     def finish(self, start: int, stop: int) -> None:
         """Sync bases ``[start, stop)`` (whole steps, or the tail) to disk, then mark their steps
@@ -230,14 +232,19 @@ class _NpyFile:
 
     def write(self, row: int, start: int, values: ArrayLike) -> None:
         """Write ``values`` (1-D) into row ``row`` from column ``start`` on."""
-        data = np.ascontiguousarray(values, dtype=self.dtype).data.cast("B")
+        array = np.ascontiguousarray(values, dtype=self.dtype)
+        if array.ndim != 1 or not (0 <= start and start + len(array) <= self._columns):
+            raise ValueError(f"{self.path}: {array.shape} values from column {start} do not fit a row")
+        data = array.data.cast("B")
         with open(self.path, "r+b") as fh:
             fh.seek(self._at(row, start))
             fh.write(data)
 
-    def read(self, row: int, start: int, stop: int) -> np.ndarray:
-        """Row ``row``'s values at columns ``[start, stop)``."""
-        out = np.empty(max(stop - start, 0), dtype=self.dtype)
+    def read(self, row: int, start: int, stop: int, out: np.ndarray | None = None) -> np.ndarray:
+        """Row ``row``'s values at columns ``[start, stop)`` (into ``out`` if given)."""
+        if not 0 <= start <= stop <= self._columns:
+            raise ValueError(f"{self.path}: columns [{start}, {stop}) are not within a row")
+        out = np.empty(stop - start, dtype=self.dtype) if out is None else out
         with open(self.path, "rb") as fh:
             fh.seek(self._at(row, start))
             if fh.readinto(out.data.cast("B")) != out.nbytes:
@@ -247,7 +254,10 @@ class _NpyFile:
     def read_rows(self, start: int, stop: int) -> np.ndarray:
         """Every row's values at columns ``[start, stop)``, (rows, stop - start)."""
         rows = self.shape[0] if len(self.shape) == 2 else 1
-        return np.stack([self.read(row, start, stop) for row in range(rows)])
+        out = np.empty((rows, stop - start), dtype=self.dtype)
+        for row in range(rows):
+            self.read(row, start, stop, out[row])
+        return out
 
     def sync(self) -> None:
         """Put what was written on disk (it survives a killed process at once, a power cut from

@@ -21,6 +21,7 @@ from .shared import (
     make_progress,
     out_dir,
     search_settings,
+    sweep_folder,
     task_line,
     task_summary,
     write_json,
@@ -45,9 +46,9 @@ def compare_and_report(args: argparse.Namespace, tf: TaskFile, out: Path | None)
         current.append(make_progress(args, label))
         return current[-1]
 
-    # the exhaustive pass streams into OUT/compare.sweep: run again after a stop, it resumes
-    store = None if out is None else out / "compare.sweep"
-    with study.connect(getattr(args, "dask", None)) as remote:
+    # the exhaustive pass streams into OUT/compare.sweep (run again after a stop, it resumes), or
+    # without --out a temporary folder: memory stays bounded whatever the space's size
+    with study.connect(getattr(args, "dask", None)) as remote, sweep_folder(out, "compare.sweep") as store:
         comparison = study.compare(
             problem,
             **search_settings(args, tf),

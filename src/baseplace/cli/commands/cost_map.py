@@ -50,14 +50,9 @@ def cmd_map(args: argparse.Namespace) -> int:
         gamma=np.array(criterion.gamma),
         human_base=tf.human_base(),
     )
-    feasible = [0]
-    written = [
-        str(
-            atomic_save_npz_blocks(
-                out / "map.npz", space.shape, _per_base(maps, criterion, feasible), **arrays
-            )
-        )
-    ]
+    count = _Count()
+    columns = _per_base(maps, criterion, count)
+    written = [str(atomic_save_npz_blocks(out / "map.npz", space.shape, columns, scratch=store, **arrays))]
     markers = [("Human base", tf.human_base())]
     if np.all(np.isfinite(best_base)):
         markers.append(("Exhaustive optimum", best_base))
@@ -65,7 +60,7 @@ def cmd_map(args: argparse.Namespace) -> int:
     evaluations, wall_s = maps.evaluations, maps.wall_s
     del maps  # they read the sweep's files, whose data is in map.npz now
     shutil.rmtree(store, ignore_errors=True)
-    feasible_share = feasible[0] / space.size
+    feasible_share = count.feasible / space.size
     document = {
         "task": task_summary(tf),
         "criterion": criterion.kind,
@@ -100,14 +95,18 @@ def cost_words(criterion: Criterion) -> str:
     }.get(criterion.kind, f"PACS-T cost E_t·max|τ_critic|^{criterion.gamma:g} [J·(N m)^{criterion.gamma:g}]")
 
 
-def _per_base(
-    maps: study.CostMaps, criterion: Criterion, feasible: list[int]
-) -> Iterator[dict[str, np.ndarray]]:
+class _Count:
+    """Bases counted while the map is written."""
+
+    feasible = 0
+
+
+def _per_base(maps: study.CostMaps, criterion: Criterion, count: _Count) -> Iterator[dict[str, np.ndarray]]:
     """The per-base arrays of ``map.npz``, a block of bases at a time (so that a map of any size
-    is written in bounded memory); counts the feasible bases into ``feasible[0]``."""
+    is written in bounded memory); counts the feasible bases into ``count``."""
     for block in maps.blocks(criterion):
         finite = np.isfinite(block.cost)
-        feasible[0] += int(finite.sum())
+        count.feasible += int(finite.sum())
         yield {
             "cost": block.cost,
             "feasible": np.asarray(block.columns["feasible"].any(axis=0)),

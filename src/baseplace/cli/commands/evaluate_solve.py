@@ -21,6 +21,7 @@ from .shared import (
     make_progress,
     out_dir,
     search_settings,
+    sweep_folder,
     task_line,
     task_summary,
     write_json,
@@ -56,9 +57,10 @@ def cmd_solve(args: argparse.Namespace) -> int:
     check_reachable(args, problem, criterion)
     human = problem.evaluate(problem.human_base(), criterion)
     out = out_dir(args)
-    # an exhaustive search streams into OUT/solve.sweep: run again after a stop, it resumes
-    store = out / "solve.sweep" if out is not None and METHODS[method].exhaustive else None
-    with study.connect(args.dask) as remote:
+    # an exhaustive search streams into OUT/solve.sweep (run again after a stop, it resumes), or
+    # without --out a temporary folder: memory stays bounded whatever the space's size
+    with study.connect(args.dask) as remote, sweep_folder(out, "solve.sweep") as folder:
+        store = folder if METHODS[method].exhaustive else None
         progress = make_progress(args, study.method_label(method, criterion))
         result = study.run_method(
             problem,

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +21,7 @@ from .shared import (
     make_progress,
     out_dir,
     search_settings,
+    sweep_folder,
     task_line,
     task_summary,
     write_json,
@@ -42,10 +42,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     check_reachable(args, problem, criterion)
     settings = search_settings(args, tf)
     out = out_dir(args)
-    # an exact front's sweep streams to disk (into --out, where a stopped run resumes, or a
-    # temporary folder): memory stays bounded whatever the space's size
-    with study.connect(args.dask) as remote, tempfile.TemporaryDirectory() as scratch:
-        store = Path(scratch) / "pareto.sweep" if out is None else out / "pareto.sweep"
+    with study.connect(args.dask) as remote, sweep_folder(out, "pareto.sweep") as store:
         progress = make_progress(args, "front")
         front = study.pareto_front(
             problem,
@@ -59,7 +56,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
             store=store,
         )
         progress.done()
-        shutil.rmtree(store, ignore_errors=True)
+    shutil.rmtree(store, ignore_errors=True)
     keys = [study.OBJECTIVES[n][0] for n in names]
     points = [
         {

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import tempfile
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -16,6 +17,18 @@ from ...io.taskfile import TaskFile, load_task_file
 from ...model.task import Criterion
 from ...study import InputError, PlacementProblem
 from ..output import Progress
+
+
+@contextmanager
+def sweep_folder(out: Path | None, name: str) -> Iterator[Path]:
+    """The folder an exhaustive pass streams its sweep into, so that memory stays bounded
+    whatever the space's size: ``OUT/name``, where a stopped run resumes (the caller removes it
+    once the results are saved), or without ``--out`` a temporary folder, removed at the end."""
+    if out is not None:
+        yield out / name
+        return
+    with tempfile.TemporaryDirectory(prefix="baseplace-") as scratch:
+        yield Path(scratch) / name
 
 
 def make_progress(args: argparse.Namespace, label: str) -> Progress:
