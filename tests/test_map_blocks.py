@@ -8,7 +8,7 @@ import math
 import sys
 import tempfile
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -329,48 +329,15 @@ def test_pareto_streams_its_sweep_and_leaves_no_folder(
     assert list((tmp_path / "scratch").iterdir()) == []
 
 
-def test_a_stopped_front_resumes_from_its_sweep(tmp_path: Path) -> None:
-    problem = bp.PlacementProblem(
-        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
-    )
-    steps: list[int] = []
-
-    def stop_after_a_pass(done: int, total: int, note: str) -> None:
-        steps.append(done)
-        if len(steps) == 6:  # in the second pass (of 4 configurations each)
-            raise KeyboardInterrupt
-
-    monkeypatch_pass = sys.modules["baseplace.study.cost_maps"]
-    old = monkeypatch_pass.READ_AHEAD_STEPS
-    monkeypatch_pass.READ_AHEAD_STEPS = 1  # a pass per step: the first is on disk when it stops
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            study.pareto_front(
-                problem, ["energy", "critic-torque"], progress=stop_after_a_pass, store=tmp_path / "s"
-            )
-        done = np.load(tmp_path / "s" / "done.npy")
-        assert done.any() and not done.all()
-        notes: list[str] = []
-        resumed = study.pareto_front(
-            problem,
-            ["energy", "critic-torque"],
-            progress=lambda d, t, n: notes.append(n),
-            store=tmp_path / "s",
-        )
-    finally:
-        monkeypatch_pass.READ_AHEAD_STEPS = old
-    whole = study.pareto_front(problem, ["energy", "critic-torque"])
-    assert "bases evaluated (resumed)" in notes
-    np.testing.assert_array_equal(resumed.bases, whole.bases)
-    np.testing.assert_array_equal(resumed.values, whole.values)
-    assert resumed.configurations == whole.configurations
+# 201 x 101 bases: two steps of 16,384 bases (8 chunks of 2,048); a pass per step below
+TWO_STEPS = bp.PlacementProblem(
+    ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
+)
 
 
-def test_a_store_whose_unfinished_steps_hold_nan_resumes(tmp_path: Path) -> None:
-    """Stores written by earlier versions filled the steps not done with NaN, not zeros."""
-    problem = bp.PlacementProblem(
-        ARM, TASK, SearchSpace.from_ranges({"x": "-1:0.01:1", "y": "-1:0.02:1", "z": 0})
-    )
+def _stop_in_the_second_pass() -> Callable[[int, int, str], None]:
+    """A progress callback that stops a sweep of 4 configurations in its second pass, once the
+    first pass (step) is on disk."""
     calls: list[str] = []
 
     def stop(done: int, total: int, note: str) -> None:
@@ -378,23 +345,41 @@ def test_a_store_whose_unfinished_steps_hold_nan_resumes(tmp_path: Path) -> None
         if len(calls) == 6:
             raise KeyboardInterrupt
 
-    module = sys.modules["baseplace.study.cost_maps"]
-    old = module.READ_AHEAD_STEPS
-    module.READ_AHEAD_STEPS = 1
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            study.cost_maps(problem, progress=stop, store=tmp_path / "s")
-        done = np.load(tmp_path / "s" / "done.npy")
-        assert done.tolist() == [True, False]
-        for name in ("index_ed", "energy_j", "absolute_work_j", "critic_torque_nm"):
-            array = np.lib.format.open_memmap(tmp_path / "s" / f"{name}.npy", mode="r+")
-            array[:, 16_384:] = np.nan  # the old blank, past the first step
-            array.flush()
-            del array
-        resumed = study.cost_maps(problem, store=tmp_path / "s")
-    finally:
-        module.READ_AHEAD_STEPS = old
-    whole = study.cost_maps(problem)
+    return stop
+
+
+def test_a_stopped_front_resumes_from_its_sweep(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(COST_MAPS, "READ_AHEAD_STEPS", 1)
+    objectives = ["energy", "critic-torque"]
+    with pytest.raises(KeyboardInterrupt):
+        study.pareto_front(TWO_STEPS, objectives, progress=_stop_in_the_second_pass(), store=tmp_path / "s")
+    assert np.load(tmp_path / "s" / "done.npy").tolist() == [True, False]
+    notes: list[str] = []
+    resumed = study.pareto_front(
+        TWO_STEPS, objectives, progress=lambda d, t, n: notes.append(n), store=tmp_path / "s"
+    )
+    whole = study.pareto_front(TWO_STEPS, objectives)
+    assert "bases evaluated (resumed)" in notes
+    np.testing.assert_array_equal(resumed.bases, whole.bases)
+    np.testing.assert_array_equal(resumed.values, whole.values)
+    assert resumed.configurations == whole.configurations
+
+
+def test_a_store_whose_unfinished_steps_hold_nan_resumes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Stores written by earlier versions filled the steps not done with NaN, not zeros."""
+    monkeypatch.setattr(COST_MAPS, "READ_AHEAD_STEPS", 1)
+    with pytest.raises(KeyboardInterrupt):
+        study.cost_maps(TWO_STEPS, progress=_stop_in_the_second_pass(), store=tmp_path / "s")
+    assert np.load(tmp_path / "s" / "done.npy").tolist() == [True, False]
+    for name in ("index_ed", "energy_j", "absolute_work_j", "critic_torque_nm"):
+        array = np.lib.format.open_memmap(tmp_path / "s" / f"{name}.npy", mode="r+")
+        array[:, 16_384:] = np.nan  # the old blank, past the first step
+        array.flush()
+        del array
+    resumed = study.cost_maps(TWO_STEPS, store=tmp_path / "s")
+    whole = study.cost_maps(TWO_STEPS)
     for name in ARRAYS:
         np.testing.assert_array_equal(getattr(resumed, name), getattr(whole, name), err_msg=name)
 

@@ -275,7 +275,7 @@ class CostMaps:
         axes: tuple[int, int],
         held: Sequence[Sequence[int]],
         rows: ArrayLike | None = None,
-        columns: ArrayLike | None = None,
+        cols: ArrayLike | None = None,
     ) -> list[tuple[FloatArray, NDArray[np.int64]]]:
         """Slices of the maps over two coordinates, in one pass over the blocks that hold them.
 
@@ -287,19 +287,19 @@ class CostMaps:
         held : sequence of index tuples
             One plane per tuple: an index per coordinate of the space (those of ``axes`` are
             ignored).
-        rows, columns : array-like of int, optional
+        rows, cols : array-like of int, optional
             The indices of coordinates a and b in the planes; every one by default.
 
         Returns
         -------
         list of (cost, reason)
-            Per plane the cost and :meth:`MapBlock.any_reason`, (len(rows), len(columns)) each.
+            Per plane the cost and :meth:`MapBlock.any_reason`, (len(rows), len(cols)) each.
         """
         shape = self.space.shape
         a, b = axes
         rows = np.arange(shape[a]) if rows is None else np.asarray(rows, dtype=np.int64)
-        columns = np.arange(shape[b]) if columns is None else np.asarray(columns, dtype=np.int64)
-        ia, ib = np.meshgrid(rows, columns, indexing="ij")
+        cols = np.arange(shape[b]) if cols is None else np.asarray(cols, dtype=np.int64)
+        ia, ib = np.meshgrid(rows, cols, indexing="ij")
         flat = [
             np.ravel_multi_index(
                 [ia if i == a else ib if i == b else np.full_like(ia, index[i]) for i in range(len(shape))],
@@ -315,7 +315,7 @@ class CostMaps:
     def any_reason(self) -> NDArray[np.int64]:
         """Per base (space.shape): 0 if some configuration is feasible, else the furthest check
         reached; the whole map at once."""
-        parts = [b.any_reason() for b in self.blocks(Criterion())]
+        parts = [_any_reason(columns) for _, _, columns in self.reads(["feasible", "reason"])]
         return np.concatenate(parts).reshape(self.space.shape)
 
 

@@ -366,7 +366,7 @@ def distant_tie(maps: CostMaps, criterion: Criterion, best: FloatArray) -> tuple
     flat = maps.best_index(criterion)
     if flat is None:
         return None
-    (lowest,), _ = maps.at(criterion, [flat])
+    lowest = float(maps.at(criterion, [flat])[0][0])
     if lowest <= 0:
         return None
     pick, pick_cost = -1, math.inf  # the cheapest far one, the first in C order among equals

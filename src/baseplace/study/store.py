@@ -10,7 +10,7 @@ and ends with the maps of an uninterrupted run. A folder that holds a sweep of a
 is refused, never overwritten.
 
 The files are read and written by offset, never mapped into memory: the pages of a memory map
-stay in the process's resident memory once touched, so a sweep of 8 million bases held 1.5 GB.
+stay in the process's resident memory once touched, so a map of 8 million bases peaked at 2.6 GB.
 Reading a store goes block by block (:meth:`SweepStore.read`), and memory stays bounded whatever
 the size of the space.
 """
