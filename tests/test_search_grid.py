@@ -60,3 +60,19 @@ def test_grid_stopped_by_callback_leaves_nan():
     r = run_search("grid", quadratic, tiny_space(), budget=None, chunk=100, callback=lambda r: True)
     assert not r.success and "stopped" in r.message
     assert r.evaluations == 100 and np.sum(~np.isnan(r.cost_map)) == 100
+
+
+def test_an_intermediate_map_is_a_read_only_view_and_the_final_one_the_brute_force_map():
+    space = SearchSpace.from_ranges({"x": "-1:0.25:1", "y": "-1:0.2:1", "z": "0:0.1:0.3"})
+    _, _, costs = brute_force(quadratic, space)
+    seen = []
+
+    def look(r):
+        seen.append(int(np.sum(~np.isnan(r.cost_map))))  # what it held when given
+        assert not r.cost_map.flags.writeable
+        with pytest.raises(ValueError):
+            r.cost_map.flat[0] = 0.0
+
+    r = run_search("grid", quadratic, space, budget=None, chunk=100, callback=look)
+    assert seen == [min(100 * (i + 1), space.size) for i in range(len(seen))] and seen[-1] == space.size
+    np.testing.assert_array_equal(r.cost_map, costs)

@@ -52,8 +52,9 @@ def run(
     Returns
     -------
     SearchResult
-        ``cost_map`` has shape ``space.shape`` (NaN where a stopped run did not evaluate);
-        ties go to the first point in C order; ``trace`` is empty, shape (0, d).
+        ``cost_map`` has shape ``space.shape`` (NaN where a stopped run did not evaluate; in an
+        intermediate result given to ``callback``, a read-only view that the search goes on
+        filling); ties go to the first point in C order; ``trace`` is empty, shape (0, d).
     """
     del initial
     t0 = time.perf_counter()
@@ -76,7 +77,13 @@ def run(
     best_cost, best_flat = np.inf, -1
     stopped = False
 
-    def result(message: str, success: bool | None = None) -> SearchResult:
+    def result(message: str, success: bool | None = None, final: bool = True) -> SearchResult:
+        # an intermediate result's map is a read-only view that the search goes on filling: a
+        # copy at every callback cost the square of the number of chunks
+        cost_map = flat_costs.reshape(space.shape)
+        if not final:
+            cost_map = cost_map.view()
+            cost_map.flags.writeable = False
         return build_result(
             space,
             best_cost,
@@ -90,7 +97,7 @@ def run(
             objective_calls=calls,
             message=message,
             success=success,
-            cost_map=flat_costs.reshape(space.shape).copy(),
+            cost_map=cost_map,
         )
 
     for indices in space.all_indices(chunk):
@@ -102,7 +109,7 @@ def run(
             best_cost, best_flat = float(costs[k]), done + k
         done += len(indices)
         history.append(best_cost)
-        if call_back(callback, lambda: result("running", False)):
+        if call_back(callback, lambda: result("running", False, final=False)):
             stopped = done < space.size
             break
     if stopped:
