@@ -18,9 +18,11 @@ Tasks (choices ours, not the paper's):
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
 - The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
   place: x, y and yaw, with their cells), from their task files.
-- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 12 seeded random
-  tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``; the first 4 are the
-  ones the search was tuned on, the other 8 were added afterwards to see how far that holds).
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 36 seeded random
+  tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``), grouped by twelve in
+  the order they were added: ``auto`` was tuned on Example 1 and c00-c03; c04-c11 were added
+  to see how far that holds; c12-c23 were added and measured before the change they then led
+  to (the volume's searches from the bases seen); c24-c35 were measured once, after it.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
 so that the run measures the searches, not the dynamics; about 15 minutes on 2 cores), or
@@ -32,7 +34,7 @@ from __future__ import annotations
 import argparse
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -149,7 +151,7 @@ def random_cases(n: int, ranges: tuple, group: str, prefix: str, seed: int) -> l
     """Paper-arm tasks whose every point is within reach from >= 70% of the grid at z = 0."""
     rng = np.random.default_rng(seed)
     space = SearchSpace.from_ranges(dict(UNIT))
-    cases = []
+    cases: list[Case] = []
     while len(cases) < n:
         n_points = int(rng.integers(2, 4))
         pts: list[np.ndarray] = []
@@ -161,6 +163,14 @@ def random_cases(n: int, ranges: tuple, group: str, prefix: str, seed: int) -> l
         points = tuple(tuple(round(float(c), 3) for c in p) for p in pts)
         cases.append(Case(f"{prefix}{len(cases):02d}", group, points, ranges, (0.0, 0.0, 0.0)))
     return cases
+
+
+def volume_cases(n: int) -> list[Case]:
+    """Example 1 and ``n`` random 3-D tasks, grouped by twelve (see the module's description;
+    Example 1 goes with the first twelve)."""
+    randoms = random_cases(n, CUBE, "", "c", 99)
+    label = [f"3-D c{k - k % 12:02d}-c{k - k % 12 + 11:02d}" for k in range(max(n, 1))]
+    return [replace(EXAMPLE_1, group=label[0])] + [replace(c, group=label[k]) for k, c in enumerate(randoms)]
 
 
 def ur_cases(n: int, seed: int = 7) -> list[Case]:
@@ -305,7 +315,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
     parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
     parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
-    parser.add_argument("--volume-tasks", type=int, default=12, help="random 3-D ones (default 12)")
+    parser.add_argument("--volume-tasks", type=int, default=36, help="random 3-D ones (default 36)")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",
@@ -326,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
     cases += ur_cases(1 if args.quick else 4)
     cases += [] if args.quick else list(INDUSTRIAL)
     if not (args.no_3d or args.quick):
-        cases += [EXAMPLE_1, *random_cases(args.volume_tasks, CUBE, "3-D paper arm", "c", 99)]
+        cases += volume_cases(args.volume_tasks)
     t0 = time.perf_counter()
     if args.jobs > 1:
         with ProcessPoolExecutor(args.jobs) as pool:

@@ -12,8 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_helpers import quadratic, small_space
 
-from baseplace.search import CachedObjective, SearchSpace, run_search
-from baseplace.search.auto import check_radius, default_budget
+from baseplace.search import CachedObjective, SearchSpace, coarse_to_fine, run_search
+from baseplace.search.auto import APART, _search_apart, check_radius, default_budget
 from baseplace.search.local import TRACE_STEP, Prober, trace_valley
 from baseplace.search.result import EXACT, NOT_CONFIRMED, ParameterError
 
@@ -140,6 +140,52 @@ def test_many_starts_take_at_most_a_tenth_of_the_budget() -> None:
     assert found.evaluations <= 300 and found.info["starts"] == 1000
     lattice, with_starts = seen[2], seen[3]
     assert 3 <= with_starts - lattice <= (300 - lattice) // 10
+
+
+def test_in_a_volume_starts_join_the_race_unsearched() -> None:
+    """On a plane each start is pattern-searched before the race; in a volume, where a pattern
+    step costs 26 evaluations, it joins the race at the lattice's half stride as it is."""
+    for space, searched in ((plane_space(), True), (volume(), False)):
+        probe = Prober(CachedObjective(valley, space, 2000), lambda: False)
+        points = np.array([[0.3, 0.3, 0.0], [-0.7, 0.6, 0.2], [0.0, -0.5, -0.3]])[:, : space.dims]
+        hints = space.nearest_indices(points)
+        walkers = coarse_to_fine.search_hints(probe, hints, stride=14)
+        assert len(walkers) == 3
+        if searched:
+            assert probe.cache.evaluations > 3 and all(w.step == 1 for w in walkers)
+        else:
+            assert probe.cache.evaluations == 3 and all(w.step == 7 for w in walkers)
+            assert {tuple(w.point) for w in walkers} == {tuple(h) for h in hints}
+
+
+A_NODE, B_NODE = np.array([20, 20, 20]), np.array([70, 70, 70])
+
+
+def two_bowls(bases: np.ndarray) -> np.ndarray:
+    """Round basins of :func:`volume` at the nodes A_NODE (1.0) and B_NODE (0.5, the optimum)."""
+    b = np.asarray(bases, dtype=float)
+    a, bb = (volume().bases(node[None, :])[0] for node in (A_NODE, B_NODE))
+    return np.minimum(1.0 + 50 * np.sum((b - a) ** 2, axis=1), 0.5 + 50 * np.sum((b - bb) ** 2, axis=1))
+
+
+def test_the_budget_left_searches_from_a_cheap_base_seen_far_from_the_best() -> None:
+    """What DE can leave in a volume: the best base checked in the wrong basin, and a base seen
+    6 grid steps from the optimum (dearer than the best). The budget left searches from there."""
+    space = volume()
+    truth = exhaustive(two_bowls, space)
+    np.testing.assert_array_equal(truth.best_indices, B_NODE)
+    probe = Prober(CachedObjective(two_bowls, space, 1000), lambda: False)
+    box = np.concatenate([probe.offsets(r, ring=True) for r in (1, 2)])
+    probe.costs(np.concatenate([A_NODE[None, :], probe.around(A_NODE, box)]))
+    seen = B_NODE + [APART + 1, 0, 0]
+    assert probe.costs(seen[None, :])[0] > 1.0 == probe.cache.best_cost
+    record = {"flat": int(space.ravel(A_NODE))}
+    info = {"coarse_to_fine": record, "de": record}
+    certificate = _search_apart(probe, 2, info, "before", reserve=len(box))
+    assert probe.cache.best_cost == truth.best_cost
+    np.testing.assert_array_equal(space.unravel(np.int64(probe.cache.best_flat)), B_NODE)
+    assert certificate == "local optimum within 2 grid steps; the two searches ended at different bases"
+    assert probe.cache.evaluations <= 1000
 
 
 @pytest.mark.parametrize("starts", [np.zeros((2, 2)), np.array([[0.1, np.nan, 0.0]]), np.zeros(3)])

@@ -14,6 +14,9 @@
    until it finds none (certified) or the budget is spent (:data:`~.result.NOT_CONFIRMED`). The
    certificate also says whether the two searches, which start from nothing in common, ended
    at the same base.
+4. The budget left goes on searching: in a volume, pattern searches from the cheapest bases
+   seen far from every base searched so far (:func:`_search_apart`); on a plane, more
+   coarse-to-fine (new lattices and starts). A cheaper base found is checked again.
 
 A caller's ``starts`` (bases worth searching from: the study layer gives the bases beneath each
 target) go to coarse-to-fine before its lattice's starts (see :mod:`.coarse_to_fine`).
@@ -29,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import coarse_to_fine, de
-from .local import IntArray, Prober, Spent, best_of, descend, trace_valley
+from .local import IntArray, Prober, Spent, best_of, descend, pattern_search, trace_valley
 from .objective import CachedObjective, Objective
 from .result import (
     EXACT,
@@ -62,17 +65,22 @@ SHARES = {2: (0.75, 0.15), 3: (0.35, 0.5)}
 #: A space of three position axes is searched as a valley when, after coarse-to-fine, its best
 #: cost is below this share of the median cost on its first lattice: the cost nearly vanishes
 #: along a thin valley (an absolute value of a signed work through zero), which a grid samples
-#: unevenly.
-VALLEY_RATIO = 0.02
+#: unevenly. (At 2%, four of the benchmark's six such tasks, their optima at 0.1-1.3% of the
+#: median, went untraced in 1-5 runs of 10, coarse-to-fine's best then at 2-3%; at 5%, in 1
+#: run of the 60.)
+VALLEY_RATIO = 0.05
 #: A valley's trace ends where its floor rises above this share of that median (there, it has
 #: left the valley).
 VALLEY_FLOOR = 0.1
 #: DE's share in a valley (instead of :data:`SHARES`; the traces may then spend all but the
-#: check's share), how many valleys are traced at most, and how far [grid steps] from every
-#: traced node the next one starts.
+#: check's share) and how many valleys are traced at most.
 VALLEY_DE_SHARE = 0.15
 TRACES = 3
-TRACE_APART = 5
+#: How far [grid steps, Chebyshev on the position axes] from every base searched from or
+#: reached so far a new valley trace or a search of the budget left (:func:`_search_apart`)
+#: starts, and the first step [grid steps] of those searches.
+APART = 5
+APART_STEP = 2
 
 
 def shares(space: SearchSpace) -> tuple[float, float]:
@@ -279,6 +287,8 @@ def _portfolio(
         _phase(probe, total - reserve, lambda: _trace_valleys(probe, floor, info))
     _phase(probe, total - reserve, lambda: _axis_lines(probe, LINE_VALUES))
     certificate = _check(probe, radius, info)
+    if len(probe.position_axes) >= 3 and cache.best_flat >= 0:
+        certificate = _search_apart(probe, radius, info, certificate, reserve)
     # budget left after the check: more coarse-to-fine (new lattices and starts), keeping enough
     # for a check of any cheaper base it finds (nothing, while nothing feasible is known)
     while total - cache.evaluations > (2 * reserve if cache.best_flat >= 0 else 0):
@@ -345,7 +355,7 @@ def _valley_floor(probe: Prober, lattice: coarse_to_fine.Lattice) -> float | Non
 
 def _trace_valleys(probe: Prober, floor: float, info: dict[str, Any]) -> None:
     """Trace (:func:`~.local.trace_valley`) the valley through the best base, then through the
-    cheapest base seen more than :data:`TRACE_APART` grid steps from every node traced so far,
+    cheapest base seen more than :data:`APART` grid steps from every node traced so far,
     while that one lies below ``floor`` (is in a valley), :data:`TRACES` valleys at most: the
     best base's valley need not hold the optimum. Counts them in ``info["valleys_traced"]``."""
     space = probe.space
@@ -360,8 +370,37 @@ def _trace_valleys(probe: Prober, floor: float, info: dict[str, Any]) -> None:
         start, cost = following
 
 
+def _search_apart(probe: Prober, radius: int, info: dict[str, Any], certificate: str, reserve: int) -> str:
+    """Pattern searches (from a step of :data:`APART_STEP`) from the cheapest base seen more
+    than :data:`APART` grid steps from every base searched from or reached so far, while more
+    than ``reserve`` evaluations are left; a cheaper base found is checked (:func:`_check`).
+    Returns the certificate. In a volume the lattice at half the stride would cost eight times
+    the first, more than is left; the bases that DE and the lattice have seen are better
+    starts: on one of the benchmark's tasks, the runs that missed the optimum had seen a base 6
+    grid steps from it and never searched from there."""
+    cache, space = probe.cache, probe.space
+    total = cache.budget
+    assert total is not None
+    searched = [space.unravel(np.int64(cache.best_flat))[None, :]]
+    while total - cache.evaluations > reserve:
+        following = _cheapest_apart(probe, np.concatenate(searched))
+        if following is None:
+            break
+        before = cache.best_cost
+        searched.append(following[0][None, :])
+
+        def search(start: IntArray = following[0], cost: float = following[1]) -> None:
+            searched.append(pattern_search(probe, start, cost, APART_STEP)[0][None, :])
+
+        _phase(probe, total - reserve, search)
+        if cache.best_cost < before:
+            certificate = _check(probe, radius, info)  # Spent if the budget ends first
+            searched.append(space.unravel(np.int64(cache.best_flat))[None, :])
+    return certificate
+
+
 def _cheapest_apart(probe: Prober, traced: IntArray) -> tuple[IntArray, float] | None:
-    """The cheapest base seen more than :data:`TRACE_APART` grid steps (Chebyshev, position
+    """The cheapest base seen more than :data:`APART` grid steps (Chebyshev, position
     axes) from every base of ``traced`` (m, d), and its cost; None if there is none."""
     seen = probe.cache.evaluated_indices()
     pos = probe.position_axes
@@ -370,7 +409,7 @@ def _cheapest_apart(probe: Prober, traced: IntArray) -> tuple[IntArray, float] |
     for i in range(0, len(seen), block):
         for j in range(0, len(traced), block):
             gap = np.abs(seen[i : i + block, None, pos] - traced[None, j : j + block, pos]).max(axis=2)
-            near[i : i + block] |= (gap <= TRACE_APART).any(axis=1)
+            near[i : i + block] |= (gap <= APART).any(axis=1)
     return best_of(seen[~near], probe.cache(seen[~near]))  # all evaluated: no evaluation
 
 
