@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_helpers import quadratic, small_space
 
-from baseplace.search import CachedObjective, SearchSpace, coarse_to_fine, run_search
+from baseplace.search import CachedObjective, SearchSpace, run_search
 from baseplace.search.auto import APART, _search_apart, check_radius, default_budget
 from baseplace.search.local import TRACE_STEP, Prober, trace_valley
 from baseplace.search.result import EXACT, NOT_CONFIRMED, ParameterError
@@ -140,22 +140,6 @@ def test_many_starts_take_at_most_a_tenth_of_the_budget() -> None:
     assert found.evaluations <= 300 and found.info["starts"] == 1000
     lattice, with_starts = seen[2], seen[3]
     assert 3 <= with_starts - lattice <= (300 - lattice) // 10
-
-
-def test_in_a_volume_starts_join_the_race_unsearched() -> None:
-    """On a plane each start is pattern-searched before the race; in a volume, where a pattern
-    step costs 26 evaluations, it joins the race at the lattice's half stride as it is."""
-    for space, searched in ((plane_space(), True), (volume(), False)):
-        probe = Prober(CachedObjective(valley, space, 2000), lambda: False)
-        points = np.array([[0.3, 0.3, 0.0], [-0.7, 0.6, 0.2], [0.0, -0.5, -0.3]])[:, : space.dims]
-        hints = space.nearest_indices(points)
-        walkers = coarse_to_fine.search_hints(probe, hints, stride=14)
-        assert len(walkers) == 3
-        if searched:
-            assert probe.cache.evaluations > 3 and all(w.step == 1 for w in walkers)
-        else:
-            assert probe.cache.evaluations == 3 and all(w.step == 7 for w in walkers)
-            assert {tuple(w.point) for w in walkers} == {tuple(h) for h in hints}
 
 
 A_NODE, B_NODE = np.array([20, 20, 20]), np.array([70, 70, 70])

@@ -65,9 +65,9 @@ SHARES = {2: (0.75, 0.15), 3: (0.35, 0.5)}
 #: A space of three position axes is searched as a valley when, after coarse-to-fine, its best
 #: cost is below this share of the median cost on its first lattice: the cost nearly vanishes
 #: along a thin valley (an absolute value of a signed work through zero), which a grid samples
-#: unevenly. (At 2%, four of the benchmark's six such tasks, their optima at 0.1-1.3% of the
-#: median, went untraced in 1-5 runs of 10, coarse-to-fine's best then at 2-3%; at 5%, in 1
-#: run of the 60.)
+#: unevenly. (At 2%, three of the benchmark's six such tasks, their optima at 0.1-1.3% of the
+#: median, went untraced in 7-10 runs of 10, coarse-to-fine's best then at 3-7.5% of it; at 5%,
+#: one of them in 5 runs.)
 VALLEY_RATIO = 0.05
 #: A valley's trace ends where its floor rises above this share of that median (there, it has
 #: left the valley).

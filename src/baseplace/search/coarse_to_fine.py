@@ -15,9 +15,7 @@ Starts the caller knows of (``hints``: bases worth searching from, such as the b
 each target) go first: the :data:`HINTS` cheapest of them, more than a stride apart, are each
 pattern-searched to its end, then join the race at the front of the queue. A narrow basin,
 which the lattice's points around it hide behind a ring of dearer bases, is then not left to
-chance. In a volume (three position axes) they join the race as they are: a pattern step there
-costs 26 evaluations, not 8, and three searches to the end would spend the budget before
-any of the lattice's starts ran.
+chance.
 
 Every random choice (the offsets) comes from the run's generator; the same seed gives the same
 result.
@@ -166,20 +164,16 @@ def search(
 
 
 def search_hints(probe: Prober, hints: IntArray, stride: int) -> list[Walker]:
-    """The :data:`HINTS` cheapest feasible ``hints`` more than ``stride`` apart as walkers (in
-    the hints' order by cost) for the race of the lattice's starts that follows: each
-    pattern-searched from a step of ``stride // 2`` to its end (then at step 1), or in a volume
-    (three position axes) as they are, at step ``stride // 2``. At most a tenth of the budget
-    left goes to evaluating hints (evenly spread over them when there are more)."""
+    """The :data:`HINTS` cheapest feasible ``hints`` more than ``stride`` apart, each
+    pattern-searched from a step of ``stride // 2`` to its end, as walkers at step 1 (in the
+    hints' order by cost) for the race of the lattice's starts that follows. At most a tenth of
+    the budget left goes to evaluating hints (evenly spread over them when there are more)."""
     left = probe.cache.remaining
     most = len(hints) if left is None else max(HINTS, left // 10)
     if len(hints) > most:  # many targets: an even share of them, not the budget
         hints = hints[np.unique(np.linspace(0, len(hints) - 1, most).round().astype(np.intp))]
     chosen = starts(probe, hints, probe.costs(hints), stride, [])[:HINTS]
-    step = max(stride // 2, 1)
-    if len(probe.position_axes) >= 3:
-        return [Walker(p, c, step) for p, c in chosen]
-    return [Walker(*pattern_search(probe, p, c, step), 1) for p, c in chosen]
+    return [Walker(*pattern_search(probe, p, c, max(stride // 2, 1)), 1) for p, c in chosen]
 
 
 def _near(probe: Prober, point: IntArray, others: list[IntArray], spacing: int) -> bool:
