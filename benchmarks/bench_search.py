@@ -25,8 +25,8 @@ Tasks (choices ours, not the paper's):
   to (the volume's searches from the bases seen); c24-c35 were measured once, after it.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 15 minutes on 2 cores), or
-``--quick`` for a smoke run.
+so that the run measures the searches, not the dynamics; about 36 minutes on 2 cores, most of
+it the exhaustive maps of the 37 volume tasks), or ``--quick`` for a smoke run.
 """
 
 from __future__ import annotations
