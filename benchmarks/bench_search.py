@@ -22,7 +22,8 @@ Tasks (choices ours, not the paper's):
   tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``), grouped by twelve in
   the order they were added: ``auto`` was tuned on Example 1 and c00-c03; c04-c11 were added
   to see how far that holds; c12-c23 were added and measured before the change they then led
-  to (the volume's searches from the bases seen); c24-c35 were measured once, after it.
+  to (the volume's searches from the bases seen); c24-c35 were added after it, and then used
+  to choose between two variants, so that none of the sets is held out any more.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
 so that the run measures the searches, not the dynamics; about 36 minutes on 2 cores, most of
@@ -168,9 +169,11 @@ def random_cases(n: int, ranges: tuple, group: str, prefix: str, seed: int) -> l
 def volume_cases(n: int) -> list[Case]:
     """Example 1 and ``n`` random 3-D tasks, grouped by twelve (see the module's description;
     Example 1 goes with the first twelve)."""
-    randoms = random_cases(n, CUBE, "", "c", 99)
-    label = [f"3-D c{k - k % 12:02d}-c{k - k % 12 + 11:02d}" for k in range(max(n, 1))]
-    return [replace(EXAMPLE_1, group=label[0])] + [replace(c, group=label[k]) for k, c in enumerate(randoms)]
+    if n < 0:
+        raise ValueError(f"--volume-tasks must be >= 0, got {n}")
+    label = [f"3-D c{k - k % 12:02d}-c{min(k - k % 12 + 11, n - 1):02d}" for k in range(n)]
+    randoms = [replace(c, group=label[k]) for k, c in enumerate(random_cases(n, CUBE, "", "c", 99))]
+    return [replace(EXAMPLE_1, group=label[0] if n else "3-D ex1"), *randoms]
 
 
 def ur_cases(n: int, seed: int = 7) -> list[Case]:

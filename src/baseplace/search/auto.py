@@ -15,8 +15,9 @@
    certificate also says whether the two searches, which start from nothing in common, ended
    at the same base.
 4. The budget left goes on searching: in a volume, pattern searches from the cheapest bases
-   seen far from every base searched so far (:func:`_search_apart`); on a plane, more
-   coarse-to-fine (new lattices and starts). A cheaper base found is checked again.
+   seen far from the best and from those searched (:func:`_search_apart`); on a plane, or
+   when no such base is left, more coarse-to-fine (new lattices and starts). A cheaper base
+   found is checked again.
 
 A caller's ``starts`` (bases worth searching from: the study layer gives the bases beneath each
 target) go to coarse-to-fine before its lattice's starts (see :mod:`.coarse_to_fine`).
@@ -29,7 +30,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from . import coarse_to_fine, de
 from .local import IntArray, Prober, Spent, best_of, descend, pattern_search, trace_valley
@@ -76,9 +77,9 @@ VALLEY_FLOOR = 0.1
 #: check's share) and how many valleys are traced at most.
 VALLEY_DE_SHARE = 0.15
 TRACES = 3
-#: How far [grid steps, Chebyshev on the position axes] from every base searched from or
-#: reached so far a new valley trace or a search of the budget left (:func:`_search_apart`)
-#: starts, and the first step [grid steps] of those searches.
+#: How far [grid steps, Chebyshev on the position axes] from the nodes traced so far a new
+#: valley trace starts, and from the bases searched so far a search of the budget left
+#: (:func:`_search_apart`); and the first step [grid steps] of those searches.
 APART = 5
 APART_STEP = 2
 
@@ -289,8 +290,9 @@ def _portfolio(
     certificate = _check(probe, radius, info)
     if len(probe.position_axes) >= 3 and cache.best_flat >= 0:
         certificate = _search_apart(probe, radius, info, certificate, reserve)
-    # budget left after the check: more coarse-to-fine (new lattices and starts), keeping enough
-    # for a check of any cheaper base it finds (nothing, while nothing feasible is known)
+    # budget left after the check (in a volume, once no base seen is left to search from): more
+    # coarse-to-fine (new lattices and starts), keeping enough for a check of any cheaper base
+    # it finds (nothing, while nothing feasible is known)
     while total - cache.evaluations > (2 * reserve if cache.best_flat >= 0 else 0):
         before, spent = cache.best_cost, cache.evaluations
         keep = reserve if cache.best_flat >= 0 else 0
@@ -372,30 +374,41 @@ def _trace_valleys(probe: Prober, floor: float, info: dict[str, Any]) -> None:
 
 def _search_apart(probe: Prober, radius: int, info: dict[str, Any], certificate: str, reserve: int) -> str:
     """Pattern searches (from a step of :data:`APART_STEP`) from the cheapest base seen more
-    than :data:`APART` grid steps from every base searched from or reached so far, while more
-    than ``reserve`` evaluations are left; a cheaper base found is checked (:func:`_check`).
-    Returns the certificate. In a volume the lattice at half the stride would cost eight times
-    the first, more than is left; the bases that DE and the lattice have seen are better
-    starts: on one of the benchmark's tasks, the runs that missed the optimum had seen a base 6
-    grid steps from it and never searched from there."""
+    than :data:`APART` grid steps from the best base and from every base these searches started
+    from or reached, while more than ``reserve`` evaluations are left; a cheaper base found is
+    checked (:func:`_check`). Returns the certificate. In a volume the lattice at half the
+    stride would cost eight times the first, more than is left; the bases that DE and the
+    lattice have seen are better starts: on one of the benchmark's tasks, the runs that missed
+    the optimum had seen a base 6 grid steps from it and never searched from there."""
     cache, space = probe.cache, probe.space
     total = cache.budget
     assert total is not None
-    searched = [space.unravel(np.int64(cache.best_flat))[None, :]]
+    pos = probe.position_axes
+    searched = [space.unravel(np.int64(cache.best_flat))]
+    # per base seen, in the cache's evaluation order (it only grows): its cost, and whether it
+    # lies within APART of a base searched; each pass tests only what is new on either side
+    costs, near = np.zeros(0), np.zeros(0, dtype=bool)
+    tested = 0
     while total - cache.evaluations > reserve:
-        following = _cheapest_apart(probe, np.concatenate(searched))
+        seen = cache.evaluated_indices()
+        old = len(near)
+        near[:old] |= _within(seen[:old], np.array(searched[tested:]), pos)
+        near = np.concatenate([near, _within(seen[old:], np.array(searched), pos)])
+        costs = np.concatenate([costs, cache(seen[old:])])  # all evaluated: no evaluation
+        tested = len(searched)
+        following = best_of(seen[~near], costs[~near])
         if following is None:
             break
         before = cache.best_cost
-        searched.append(following[0][None, :])
+        searched.append(following[0])
 
         def search(start: IntArray = following[0], cost: float = following[1]) -> None:
-            searched.append(pattern_search(probe, start, cost, APART_STEP)[0][None, :])
+            searched.append(pattern_search(probe, start, cost, APART_STEP)[0])
 
         _phase(probe, total - reserve, search)
         if cache.best_cost < before:
             certificate = _check(probe, radius, info)  # Spent if the budget ends first
-            searched.append(space.unravel(np.int64(cache.best_flat))[None, :])
+            searched.append(space.unravel(np.int64(cache.best_flat)))
     return certificate
 
 
@@ -403,14 +416,20 @@ def _cheapest_apart(probe: Prober, traced: IntArray) -> tuple[IntArray, float] |
     """The cheapest base seen more than :data:`APART` grid steps (Chebyshev, position
     axes) from every base of ``traced`` (m, d), and its cost; None if there is none."""
     seen = probe.cache.evaluated_indices()
-    pos = probe.position_axes
-    near = np.zeros(len(seen), dtype=bool)
-    block = 256  # seen x traced in blocks: a few MB at a time, whatever the budget
-    for i in range(0, len(seen), block):
-        for j in range(0, len(traced), block):
-            gap = np.abs(seen[i : i + block, None, pos] - traced[None, j : j + block, pos]).max(axis=2)
+    far = ~_within(seen, traced, probe.position_axes)
+    return best_of(seen[far], probe.cache(seen[far]))  # all evaluated: no evaluation
+
+
+def _within(points: IntArray, others: IntArray, pos: list[int]) -> NDArray[np.bool_]:
+    """Whether each of ``points`` (n, d) lies within :data:`APART` grid steps (Chebyshev, on the
+    position axes ``pos``) of any of ``others`` (m, d), in blocks of a few MB whatever n and m."""
+    near = np.zeros(len(points), dtype=bool)
+    block = 256
+    for i in range(0, len(points), block):
+        for j in range(0, len(others), block):
+            gap = np.abs(points[i : i + block, None, pos] - others[None, j : j + block, pos]).max(axis=2)
             near[i : i + block] |= (gap <= APART).any(axis=1)
-    return best_of(seen[~near], probe.cache(seen[~near]))  # all evaluated: no evaluation
+    return near
 
 
 def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:
