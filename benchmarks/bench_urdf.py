@@ -6,7 +6,8 @@ One task of 3 full-pose moves (tool down, turned 90 deg on the way) over a grid 
 with the built-in ``ur5e``, the ``ur5e`` exported to URDF and loaded back, the UR5 of
 ``example-robot-data`` (ROS's ``ur_description``, closed forms recognised from its geometry) and
 the Panda of ``example-robot-data`` (7 joints, a held self-motion joint: the joint-7 closed form
-swept, and beside it the numeric IK it had before). Prints
+swept, and beside it the numeric IK it had before); the UR5 and the Panda on numeric IK are run
+again without warm starts from neighbouring bases (``NumericIK.warm_starts``). Prints
 the median wall time of each and its ratio to the built-in; asserts nothing. Needs the test
 dependencies (``make test`` installs them).
 """
@@ -81,9 +82,12 @@ def main() -> None:
                 example_robot_data("panda_description/urdf/panda.urdf"), tip="panda_link8"
             ),
         }
-    panda = robots["Panda (example-robot-data)"]
-    numeric = NumericIK.for_chain(panda.chain, panda.position_limits)
-    robots["Panda, numeric IK"] = dataclasses.replace(panda, ik=numeric)
+    for name in ("UR5", "Panda"):
+        robot = robots[f"{name} (example-robot-data)"]
+        numeric = NumericIK.for_chain(robot.chain, robot.position_limits)
+        robots[f"{name}, numeric IK"] = dataclasses.replace(robot, ik=numeric)
+        cold = dataclasses.replace(numeric, warm_starts=False)
+        robots[f"{name}, numeric, no warm starts"] = dataclasses.replace(robot, ik=cold)
     print(f"3 full-pose moves over {SPACE.size} bases, exhaustive search, medians of {args.repeats}")
     reference = None
     for name, robot in robots.items():
@@ -93,7 +97,7 @@ def main() -> None:
         result = run.result
         best = f"best {result.best_cost:.2f}" if np.isfinite(result.best_cost) else "nothing feasible"
         print(
-            f"{name:28} {type(robot.ik).__name__:13} {len(robot.ik.labels):3} configurations "
+            f"{name:33} {type(robot.ik).__name__:13} {len(robot.ik.labels):3} configurations "
             f"{wall:8.3f} s  {wall / reference:6.2f}x the built-in  ({best})"
         )
 

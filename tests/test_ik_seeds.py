@@ -19,7 +19,7 @@ from baseplace.kernels.chain import PRISMATIC
 from baseplace.kernels.ik_levenberg import TOLERANCE, chain_reach
 from baseplace.kernels.kinematics import geometric_jacobian
 from baseplace.model.ik_numeric import NumericIK
-from baseplace.model.ik_seeds import PER_BRANCH, SeedTable
+from baseplace.model.ik_seeds import PER_BRANCH, WARM_DISTANCE_SHARE, WARM_STRIDE, SeedTable, warm_pairs
 
 
 def numeric_ur() -> tuple[RobotModel, RobotModel]:
@@ -213,3 +213,44 @@ def test_branch_signs_refuse_joints_the_chain_lacks() -> None:
         dataclasses.replace(ik.branches, joints=(0, 1, 2)).code(numeric.chain, np.zeros((2, 6)))
     with pytest.raises(ValueError, match="q: expected"):
         ik.branches.code(numeric.chain, np.zeros((2, 7)))
+
+
+def bases_along_a_line(ur: RobotModel, count: int, step_m: float) -> np.ndarray:
+    """One tool pose seen from ``count`` bases ``step_m`` apart along x: targets (count, 4, 4)."""
+    world = ur.forward_kinematics(np.array([0.3, -1.9, 1.9, -1.6, -1.2, 0.4])).tool
+    shift = np.zeros((count, 4, 4))
+    shift[:, 0, 3] = -step_m * np.arange(count)  # the base moves +x: the target moves -x in it
+    return world + shift
+
+
+def test_warm_pairs_join_a_target_to_the_anchor_before_it_only_when_near() -> None:
+    ur, _ = numeric_ur()
+    reach, _ = chain_reach(ur.chain, ur.position_limits)
+    near = bases_along_a_line(ur, 10, 0.01)
+    cold, warm, anchor = warm_pairs(near, reach)
+    np.testing.assert_array_equal(cold, np.arange(0, 10, WARM_STRIDE))
+    np.testing.assert_array_equal(anchor, warm - warm % WARM_STRIDE)
+    assert len(cold) + len(warm) == 10
+    far = bases_along_a_line(ur, 10, 1.5 * WARM_DISTANCE_SHARE * reach)  # steps past the distance
+    cold, warm, _ = warm_pairs(far, reach)
+    np.testing.assert_array_equal(cold, np.arange(10))
+    assert len(warm) == 0
+
+
+def test_warm_started_solutions_are_the_closed_forms_and_the_cold_ones() -> None:
+    ur, numeric = numeric_ur()
+    targets = bases_along_a_line(ur, 41, 0.005)
+    reach, _ = chain_reach(ur.chain, ur.position_limits)
+    assert len(warm_pairs(targets, reach)[1]) == 30  # three of every four start warm
+    ik = numeric.ik
+    assert isinstance(ik, NumericIK) and ik.warm_starts
+    cold_model = dataclasses.replace(numeric, ik=dataclasses.replace(ik, warm_starts=False))
+    closed, warm, cold = (m.inverse_kinematics(targets) for m in (ur, numeric, cold_model))
+    np.testing.assert_array_equal(warm.feasible, closed.feasible)
+    np.testing.assert_array_equal(cold.feasible, closed.feasible)
+    assert closed.feasible.sum() == 8 * len(targets)  # every branch at every base
+    both = closed.feasible
+    for found in (warm, cold):
+        gap = np.abs((closed.q[both] - found.q[both] + np.pi) % (2 * np.pi) - np.pi).max(axis=-1)
+        assert gap.max() < 1e-7, gap.max()
+    assert not np.array_equal(warm.q[both], cold.q[both])  # the warm path ran: not bit for bit

@@ -109,7 +109,7 @@ def branch_codes(
     joints : tuple of int
         The zero-based joints the signs are taken on.
     shoulder, elbow, wrist, planar_arm : bool
-        Which signs the geometry has (:class:`~baseplace.model.ik_numeric.Branches`).
+        Which signs the geometry has (:class:`~baseplace.model.ik_labels.Branches`).
     """
     q = np.ascontiguousarray(q, dtype=float)
     needed = max(6 if wrist else 0, 4 if planar_arm else 0, 3 if shoulder or elbow else 0)

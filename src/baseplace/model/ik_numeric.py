@@ -2,24 +2,13 @@
 
 Seeded starts drawn inside the joint limits are refined by the compiled Levenberg–Marquardt of
 :mod:`baseplace.kernels.ik_levenberg`, which keeps every joint inside its range while it iterates.
-Each converged solution is then labelled by the arm's *branch*, from signs of its geometry, where
-the geometry has them:
+Each converged solution is then labelled by the arm's *branch* (shoulder, elbow, wrist:
+:mod:`baseplace.model.ik_labels`).
 
-* shoulder ``front`` / ``back``: the wrist point ahead of or behind the plane of joint 1's axis
-  and joint 2's axis (the sign of ``(w - o1) . (z1 x z2)``);
-* elbow ``up`` / ``down``, when joints 2 and 3 are parallel: the elbow above or below the
-  shoulder–wrist line along joint 1's axis, in the plane square to joint 2's axis (the sign of
-  ``e . z1``, with ``e`` the part of ``o3 - o2`` square to ``w - o2``, both projected on that
-  plane);
-* wrist ``noflip`` / ``flip``, for six or more joints: the sign of ``(z4 x z6) . z5``.
-
-Here ``z_i`` and ``o_i`` are joint ``i``'s axis and origin in the base frame and ``w`` is joint 5's
-origin (the tool point on shorter arms); for the elbow of an arm whose joint 4 is parallel to joints 2
-and 3 (a UR), ``w`` is joint 4's origin, the end of the planar arm. The signs follow each robot's
-own axis directions, so a label means the same branch at every base of one robot, and the
-configuration choice can keep one branch for a whole cycle. The closed forms' labels follow the
-same definitions (:mod:`baseplace.model.ik_recognise`): a UR or a Puma solved numerically gets
-the labels of its closed form.
+A batch of targets is often one point seen from neighbouring bases. Every fourth target is then
+searched from the seed table, and each target between starts from the solutions of the one before
+it, if near: one start per branch, a few iterations each. Only a branch those starts miss is
+searched from the table (:attr:`NumericIK.warm_starts`).
 
 A redundant arm (seven joints) has a self-motion: a joint held at chosen angles makes it a six-joint
 arm. Joint 3 (the upper arm's rotation of a Panda, iiwa, xArm7 or Kinova Gen3) is held at
@@ -29,7 +18,6 @@ configuration (``j3=+45deg front-up-noflip``), so ``configuration: auto`` picks 
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,19 +25,25 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kernels.chain import PRISMATIC, REVOLUTE, Chain, FloatArray
-from ..kernels.ik_branches import branch_codes
 from ..kernels.ik_levenberg import STALL_ITERATIONS, chain_reach, solve_from_starts
 from ..kernels.kinematics import forward_kinematics
 from ..kernels.reasons import Reason
 from ..kernels.spatial import homogeneous, wrap_angle
 from .ik_closed import TOOL_DOWN
-from .ik_seeds import PER_BRANCH, TABLE_SIZE, TABLE_STALL_ITERATIONS, SeedTable, on_bounds, one_turn
+from .ik_labels import Branches
+from .ik_seeds import (
+    PER_BRANCH,
+    TABLE_SIZE,
+    TABLE_STALL_ITERATIONS,
+    SeedTable,
+    on_bounds,
+    one_turn,
+    warm_pairs,
+)
 
 #: Held angles of the self-motion joint of a seven-joint arm, as fractions of half its range
 #: (within a turn) either side of its middle (or of 0 when the range holds 0).
 SELF_MOTION_SAMPLES = (0.0, -0.25, 0.25, -0.5, 0.5)
-_PARALLEL = 1e-6  # |z_a x z_b| below this: the axes are parallel
-_CROSSING = 0.1  # |z1 x z2| above this: the shoulder has a front and a back
 _TABLE_SALT = 1000  # seeds the tables' draws apart from the random starts'
 
 
@@ -65,64 +59,6 @@ def _held_angles(limits: FloatArray) -> tuple[float, ...]:
     angles = (float(np.clip(middle + f * half, *span)) for f in SELF_MOTION_SAMPLES)
     held = dict.fromkeys(float(wrap_angle(a)) if np.isinf(low) else a for a in angles)
     return (*held, float("nan"))
-
-
-@dataclass(frozen=True)
-class Branches:
-    """Which branch signs a chain's geometry has (see the module's docstring).
-
-    Attributes
-    ----------
-    joints : tuple of int
-        The zero-based joints the signs are taken on (the free joint of a redundant arm left out).
-    shoulder, elbow, wrist : bool
-    planar_arm : bool
-        Joint 4 parallel to joints 2 and 3: the elbow is judged against joint 4's origin.
-    """
-
-    joints: tuple[int, ...]
-    shoulder: bool
-    elbow: bool
-    wrist: bool
-    planar_arm: bool = False  # joint 4 parallel to joints 2 and 3 (as on a UR)
-
-    @classmethod
-    def of(cls, chain: Chain, joints: tuple[int, ...]) -> Branches:
-        frames = forward_kinematics(chain, np.zeros(chain.n_joints)).frames
-        axes = frames[list(joints)][:, :3, 2]
-        revolute = chain.joint_type[list(joints)] == REVOLUTE
-
-        def cross(a: int, b: int) -> float:
-            return float(np.linalg.norm(np.cross(axes[a], axes[b])))
-
-        has = len(joints)
-        shoulder = has >= 3 and bool(revolute[:2].all()) and cross(0, 1) > _CROSSING
-        elbow = has >= 3 and bool(revolute[1:3].all()) and cross(1, 2) < _PARALLEL
-        wrist = has >= 6 and bool(revolute[3:6].all())
-        planar = elbow and has >= 4 and cross(1, 3) < _PARALLEL
-        return cls(joints, shoulder, elbow, wrist, planar)
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """Branch labels in the order of :meth:`code`; ``("any",)`` when there is no sign."""
-        parts = [
-            pair
-            for pair, used in (
-                (("front", "back"), self.shoulder),
-                (("up", "down"), self.elbow),
-                (("noflip", "flip"), self.wrist),
-            )
-            if used
-        ]
-        return tuple("-".join(p) for p in itertools.product(*parts)) if parts else ("any",)
-
-    def code(self, chain: Chain, q: FloatArray) -> NDArray[np.int64]:
-        """Index into :attr:`names` of the branch of each solution q (..., n) (compiled:
-        :func:`~baseplace.kernels.ik_branches.branch_codes`)."""
-        q = np.asarray(q, dtype=float)
-        flat = q.reshape(-1, q.shape[-1])
-        codes = branch_codes(chain, flat, self.joints, self.shoulder, self.elbow, self.wrist, self.planar_arm)
-        return codes.reshape(q.shape[:-1])
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,6 +96,11 @@ class NumericIK:
     table_starts : bool
         Start from the seed tables (False: random starts only, as in earlier versions, which
         used ``n_starts=8``).
+    warm_starts : bool
+        Targets of a batch near an earlier one (the same point seen from neighbouring bases)
+        start from its solutions (:func:`~baseplace.model.ik_seeds.warm_pairs`). Their
+        solutions then depend on the batch: by what the tolerance allows or, on a branch with
+        two solutions, by which of them is found.
     """
 
     limits: FloatArray
@@ -174,6 +115,7 @@ class NumericIK:
     max_iterations: int = 40
     seed: int = 0
     table_starts: bool = True
+    warm_starts: bool = True
     # the seed tables, built on first use per chain geometry, set of limits and target kind; not
     # an argument, so that a solver made by dataclasses.replace (another seed) builds its own
     _tables: dict[bytes, SeedTable] = field(default_factory=dict, init=False, repr=False, compare=False)
@@ -282,16 +224,20 @@ class NumericIK:
         count: int,
         salt: int,
         per_branch: int = PER_BRANCH,
+        skip: NDArray[np.bool_] | None = None,
     ) -> tuple[FloatArray, NDArray[np.int64]]:
         """A first round's starts (T, S, n) for targets (T, 3 | 4, 4), and the iterations in which
         each must cut its error to a quarter (S,): the seed table's (unless :attr:`table_starts`
-        is off), then ``count`` seeded random ones."""
+        is off; NaN, so skipped, on the branches ``skip`` (T, b) marks), then ``count`` seeded
+        random ones."""
         random = self._starts(chain, count, limits, salt)
         random = np.broadcast_to(random, (len(targets), *random.shape))
         stall = np.full(count, STALL_ITERATIONS)
         if not self.table_starts:
             return random, stall
         table = self._table(chain, limits, targets.ndim == 3, set_index).starts(targets, per_branch)
+        if skip is not None and per_branch and skip.any():
+            table.reshape(len(targets), skip.shape[1], per_branch, -1)[skip] = np.nan
         near = np.full(table.shape[1], TABLE_STALL_ITERATIONS)
         return np.concatenate([table, random], axis=1), np.concatenate([near, stall])
 
@@ -441,9 +387,42 @@ class NumericIK:
         seeds: FloatArray | None,
     ) -> None:
         """For each target (T) and branch not ``found`` yet, the first converged solution on the
+        branch, into q (T, b, n), as :meth:`_search` finds it. Without ``seeds`` (and unless the
+        self-motion joint is free), the targets near an anchor of the batch
+        (:func:`~baseplace.model.ik_seeds.warm_pairs`) start from its solutions, the rest of
+        their search only where a branch is still missing."""
+        free = self.free_joint is not None and np.isnan(self.free_values[salt])
+        if self.warm_starts and seeds is None and not free and len(targets) > 1:
+            cold, warm, anchor = warm_pairs(targets, chain_reach(chain, limits)[0])
+            if len(warm):
+
+                def search(rows: NDArray[np.intp]) -> None:
+                    q_rows, found_rows = q[rows], found[rows]
+                    self._search(chain, targets[rows], limits, q_rows, found_rows, salt, None)
+                    q[rows], found[rows] = q_rows, found_rows
+
+                search(cold)
+                # one start per branch: the anchor's solution on it
+                self._take(chain, targets, limits, q[anchor], warm, q, found, None, TABLE_STALL_ITERATIONS)
+                search(warm)
+                return
+        self._search(chain, targets, limits, q, found, salt, seeds)
+
+    def _search(
+        self,
+        chain: Chain,
+        targets: FloatArray,
+        limits: FloatArray,
+        q: FloatArray,
+        found: NDArray[np.bool_],
+        salt: int,
+        seeds: FloatArray | None,
+    ) -> None:
+        """For each target (T) and branch not ``found`` yet, the first converged solution on the
         branch, into q (T, b, n): from ``seeds`` (T, b, n) when given (a target that gets some
-        branch from them stops there), else (and then) from the seeded starts, and from
-        :attr:`retry_starts` more for a target none of those reach."""
+        branch from them stops there), else (and then) from the seeded starts (those of a branch
+        already found left out), and from :attr:`retry_starts` more for a target none of those
+        reach. The result of each target depends on its own starts only."""
         todo = np.flatnonzero(~found.all(axis=1))
         rounds: tuple[int, ...] = (self.n_starts, self.retry_starts)
         per_branch = PER_BRANCH
@@ -460,7 +439,9 @@ class NumericIK:
                 break
             stall: int | NDArray[np.int64] = STALL_ITERATIONS
             if round_ == 0:
-                first = self._first_starts(chain, targets[todo], limits, salt, count, 2 * salt, per_branch)
+                first = self._first_starts(
+                    chain, targets[todo], limits, salt, count, 2 * salt, per_branch, found[todo]
+                )
                 starts, stall = first
             else:  # hard poses: more random starts, iterated longer
                 random = self._starts(chain, count, limits, 2 * salt + round_)

@@ -58,6 +58,13 @@ BOUND_SHARE = 4
 #: so100, Panda, xArm7 and TIAGo, 7 cut the iterations by 6–21% and lost none of the 3,019
 #: branches found (5: 10–36%, 3 lost), when a start had to halve its error.
 TABLE_STALL_ITERATIONS = 7
+#: Of a batch of targets, every this many is solved from the table (an *anchor*); the targets
+#: between start from the solutions of the anchor before them when it is near (a grid of bases
+#: is a continuation problem: one base's solution is a few iterations from the next one's).
+WARM_STRIDE = 4
+#: A target starts from its anchor's solutions when their features are at most this share of
+#: the arm's reach apart (features as the table's: a base step of a few centimetres is near).
+WARM_DISTANCE_SHARE = 0.1
 
 
 def one_turn(joint_type: NDArray[np.int64], limits: FloatArray) -> FloatArray:
@@ -93,6 +100,28 @@ def features(targets: FloatArray, rotation_weight_m: float) -> FloatArray:
         return np.asarray(targets, dtype=float)
     rotation = targets[:, :3, :3].reshape(len(targets), 9)
     return np.concatenate([targets[:, :3, 3], rotation_weight_m * rotation], axis=1)
+
+
+def warm_pairs(
+    targets: FloatArray, reach_m: float
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """Which targets (T, 3) or (T, 4, 4) of a batch start from another's solutions.
+
+    Returns
+    -------
+    cold : ndarray of int
+        The targets searched from the table: every :data:`WARM_STRIDE`-th (the anchors) and
+        those far from their anchor.
+    warm, anchor : ndarray of int
+        The other targets, and for each the anchor before it whose solutions are its first starts.
+    """
+    count = len(targets)
+    rows = np.arange(count)
+    anchor = rows - rows % WARM_STRIDE
+    points = features(targets, ROTATION_SHARE * reach_m)
+    near = np.linalg.norm(points - points[anchor], axis=1) <= WARM_DISTANCE_SHARE * reach_m
+    near[anchor == rows] = False
+    return rows[~near], rows[near], anchor[near]
 
 
 @dataclass(frozen=True, eq=False)
