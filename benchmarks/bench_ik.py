@@ -44,7 +44,7 @@ from baseplace.model.ik_recognise import recognise_closed_form
 #: Arms of example-robot-data without a six-joint closed form: (URDF, tip link), six of the IK
 #: suite's
 NUMERIC_ARMS = {
-    "so100 (5 joints)": ("so_arm_description/urdf/so100.urdf", None),
+    "so100 (6)": ("so_arm_description/urdf/so100.urdf", None),
     "z1 (6)": ("z1_description/urdf/z1.urdf", "link06"),
     "tiago arm (7)": ("tiago_description/robots/tiago_no_hand.urdf", "arm_tool_link"),
     "panda (7)": ("panda_description/urdf/panda.urdf", "panda_link8"),

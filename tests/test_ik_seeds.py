@@ -18,6 +18,7 @@ from baseplace.io.urdf import RobotFileWarning, load_urdf
 from baseplace.kernels.chain import PRISMATIC
 from baseplace.kernels.ik_levenberg import TOLERANCE, chain_reach
 from baseplace.kernels.kinematics import geometric_jacobian
+from baseplace.model import ik_numeric
 from baseplace.model.ik_numeric import NumericIK
 from baseplace.model.ik_seeds import PER_BRANCH, WARM_DISTANCE_SHARE, WARM_STRIDE, SeedTable, warm_pairs
 
@@ -237,20 +238,56 @@ def test_warm_pairs_join_a_target_to_the_anchor_before_it_only_when_near() -> No
     assert len(warm) == 0
 
 
-def test_warm_started_solutions_are_the_closed_forms_and_the_cold_ones() -> None:
+def test_warm_starts_give_the_closed_forms_solutions_with_less_work(monkeypatch: pytest.MonkeyPatch) -> None:
     ur, numeric = numeric_ur()
-    targets = bases_along_a_line(ur, 41, 0.005)
+    # one pose from 48 bases 5 mm apart, from where 4 branches reach it to where all 8 do: the
+    # targets after the last 4-branch anchor must find the other 4 from the table
+    world = ur.forward_kinematics(np.array([0.3, -1.2, 1.5, -1.8, -1.6, 0.4])).tool
+    targets = np.repeat(world[None], 48, axis=0)
+    targets[:, 0, 3] -= 0.255 - 0.005 * np.arange(48)
     reach, _ = chain_reach(ur.chain, ur.position_limits)
-    assert len(warm_pairs(targets, reach)[1]) == 30  # three of every four start warm
+    assert len(warm_pairs(targets, reach)[1]) == 36  # three of every four start warm
     ik = numeric.ik
     assert isinstance(ik, NumericIK) and ik.warm_starts
     cold_model = dataclasses.replace(numeric, ik=dataclasses.replace(ik, warm_starts=False))
-    closed, warm, cold = (m.inverse_kinematics(targets) for m in (ur, numeric, cold_model))
+    refined = []
+    solve = ik_numeric.solve_from_starts
+
+    def counting(chain, targets, starts, *args, **kwargs):  # type: ignore[no-untyped-def]
+        refined[-1] += int(np.isfinite(starts).all(axis=-1).sum())
+        return solve(chain, targets, starts, *args, **kwargs)
+
+    monkeypatch.setattr(ik_numeric, "solve_from_starts", counting)
+    closed = ur.inverse_kinematics(targets)
+    refined.append(0)
+    warm = numeric.inverse_kinematics(targets)
+    refined.append(0)
+    cold = cold_model.inverse_kinematics(targets)
+    assert closed.feasible.sum(axis=1)[[40, 41]].tolist() == [4, 8]
     np.testing.assert_array_equal(warm.feasible, closed.feasible)
     np.testing.assert_array_equal(cold.feasible, closed.feasible)
-    assert closed.feasible.sum() == 8 * len(targets)  # every branch at every base
     both = closed.feasible
     for found in (warm, cold):
         gap = np.abs((closed.q[both] - found.q[both] + np.pi) % (2 * np.pi) - np.pi).max(axis=-1)
         assert gap.max() < 1e-7, gap.max()
-    assert not np.array_equal(warm.q[both], cold.q[both])  # the warm path ran: not bit for bit
+    # the anchors are searched as without warm starts, bit for bit; the others refine fewer starts
+    np.testing.assert_array_equal(warm.q[::WARM_STRIDE], cold.q[::WARM_STRIDE])
+    assert refined[0] < 0.8 * refined[1], refined
+
+
+def test_a_target_with_a_self_motion_starts_cold() -> None:
+    # the so100 ended at its gripper has 5 joints: a point leaves it a self-motion, along which a
+    # neighbour's solution would pull the warm start away from the cold search's solution
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotFileWarning)
+        arm = load_urdf(example_robot_data("so_arm_description/urdf/so100.urdf"), tip="gripper")
+    assert arm.n_joints == 5 and isinstance(arm.ik, NumericIK)
+    point = arm.forward_kinematics(np.array([0.3, 1.2, -1.0, 0.6, 0.2])).tool[:3, 3]
+    targets = point + np.array([0.002, 0.0, 0.0]) * np.arange(12)[:, None]
+    reach, _ = chain_reach(arm.chain, arm.position_limits)
+    assert len(warm_pairs(targets, reach)[1]) == 9  # near enough to start warm, were it allowed
+    warm = arm.ik.solve(arm.chain, targets)
+    cold = dataclasses.replace(arm.ik, warm_starts=False).solve(arm.chain, targets)
+    assert (warm[1] == 0).any(axis=1).all()
+    np.testing.assert_array_equal(warm[0], cold[0])
+    np.testing.assert_array_equal(warm[1], cold[1])

@@ -1,5 +1,5 @@
 """The branch of numeric IK solutions, in compiled code: the signs of the arm's geometry that
-name its configuration (shoulder, elbow, wrist; defined in :mod:`baseplace.model.ik_numeric`).
+name its configuration (shoulder, elbow, wrist; defined in :mod:`baseplace.model.ik_labels`).
 
 The numeric solver finds thousands of solutions per batch of targets; labelling them through
 numpy's forward kinematics took 5-23% of its time on the arms of the benchmark. Here each

@@ -5,10 +5,11 @@ Seeded starts drawn inside the joint limits are refined by the compiled Levenber
 Each converged solution is then labelled by the arm's *branch* (shoulder, elbow, wrist:
 :mod:`baseplace.model.ik_labels`).
 
-A batch of targets is often one point seen from neighbouring bases. Every fourth target is then
-searched from the seed table, and each target between starts from the solutions of the one before
-it, if near: one start per branch, a few iterations each. Only a branch those starts miss is
-searched from the table (:attr:`NumericIK.warm_starts`).
+A batch of targets is often one point seen from neighbouring bases. Every fourth target (an
+anchor) is then searched from the seed table, and each target between starts from the anchor's
+solutions if near: one start per branch, which converges in a few iterations. Only a branch those
+starts miss is searched from the table, without the table starts of the branches found
+(:attr:`NumericIK.warm_starts`).
 
 A redundant arm (seven joints) has a self-motion: a joint held at chosen angles makes it a six-joint
 arm. Joint 3 (the upper arm's rotation of a Panda, iiwa, xArm7 or Kinova Gen3) is held at
@@ -71,7 +72,8 @@ class NumericIK:
     configuration keeps the first converged solution (in start order) on its branch; a target none
     of the starts reaches is tried again from :attr:`retry_starts` random ones. With ``near`` (the
     previous point of a move), each configuration is refined from its own previous solution and
-    must stay on its branch, so a configuration is one branch along the whole cycle.
+    must stay on its branch, so a configuration is one branch along the whole cycle. Targets of
+    a batch near an earlier one start warm (:attr:`warm_starts`).
 
     Attributes
     ----------
@@ -98,9 +100,11 @@ class NumericIK:
         used ``n_starts=8``).
     warm_starts : bool
         Targets of a batch near an earlier one (the same point seen from neighbouring bases)
-        start from its solutions (:func:`~baseplace.model.ik_seeds.warm_pairs`). Their
-        solutions then depend on the batch: by what the tolerance allows or, on a branch with
-        two solutions, by which of them is found.
+        start from its solutions (:func:`~baseplace.model.ik_seeds.warm_pairs`), where the arm
+        is not redundant for the target (joints that can move at most 6 for a pose, 3 for a
+        point). Their solutions then depend on the batch: by what the tolerance allows, and at
+        the edge of a branch by whether it is found (the table starts of the branches found are
+        left out, and those sometimes reach a neighbouring one).
     """
 
     limits: FloatArray
@@ -388,11 +392,14 @@ class NumericIK:
     ) -> None:
         """For each target (T) and branch not ``found`` yet, the first converged solution on the
         branch, into q (T, b, n), as :meth:`_search` finds it. Without ``seeds`` (and unless the
-        self-motion joint is free), the targets near an anchor of the batch
+        set is redundant for the target), the targets near an anchor of the batch
         (:func:`~baseplace.model.ik_seeds.warm_pairs`) start from its solutions, the rest of
         their search only where a branch is still missing."""
-        free = self.free_joint is not None and np.isnan(self.free_values[salt])
-        if self.warm_starts and seeds is None and not free and len(targets) > 1:
+        # a redundant set (the free joint, or more joints than the target fixes) has a self-motion:
+        # a neighbour's solution would pull it along it, not give the cold search's solution
+        movable = int(np.count_nonzero(limits[:, 0] < limits[:, 1]))
+        redundant = movable > (6 if targets.ndim == 3 else 3)
+        if self.warm_starts and seeds is None and not redundant and len(targets) > 1:
             cold, warm, anchor = warm_pairs(targets, chain_reach(chain, limits)[0])
             if len(warm):
 
@@ -403,7 +410,8 @@ class NumericIK:
 
                 search(cold)
                 # one start per branch: the anchor's solution on it
-                self._take(chain, targets, limits, q[anchor], warm, q, found, None, TABLE_STALL_ITERATIONS)
+                starts = q[anchor]
+                self._take(chain, targets, limits, starts, warm, q, found, stall=TABLE_STALL_ITERATIONS)
                 search(warm)
                 return
         self._search(chain, targets, limits, q, found, salt, seeds)
