@@ -30,10 +30,10 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from . import coarse_to_fine, de
-from .local import IntArray, Prober, Spent, best_of, descend, pattern_search, trace_valley
+from .local import IntArray, Prober, Spent, best_of, descend, pattern_search, trace_valley, within_steps
 from .objective import CachedObjective, Objective
 from .result import (
     EXACT,
@@ -392,8 +392,8 @@ def _search_apart(probe: Prober, radius: int, info: dict[str, Any], certificate:
     while total - cache.evaluations > reserve:
         seen = cache.evaluated_indices()
         old = len(near)
-        near[:old] |= _within(seen[:old], np.array(searched[tested:]), pos)
-        near = np.concatenate([near, _within(seen[old:], np.array(searched), pos)])
+        near[:old] |= within_steps(seen[:old], np.array(searched[tested:]), pos, APART)
+        near = np.concatenate([near, within_steps(seen[old:], np.array(searched), pos, APART)])
         costs = np.concatenate([costs, cache(seen[old:])])  # all evaluated: no evaluation
         tested = len(searched)
         following = best_of(seen[~near], costs[~near])
@@ -416,20 +416,8 @@ def _cheapest_apart(probe: Prober, traced: IntArray) -> tuple[IntArray, float] |
     """The cheapest base seen more than :data:`APART` grid steps (Chebyshev, position
     axes) from every base of ``traced`` (m, d), and its cost; None if there is none."""
     seen = probe.cache.evaluated_indices()
-    far = ~_within(seen, traced, probe.position_axes)
+    far = ~within_steps(seen, traced, probe.position_axes, APART)
     return best_of(seen[far], probe.cache(seen[far]))  # all evaluated: no evaluation
-
-
-def _within(points: IntArray, others: IntArray, pos: list[int]) -> NDArray[np.bool_]:
-    """Whether each of ``points`` (n, d) lies within :data:`APART` grid steps (Chebyshev, on the
-    position axes ``pos``) of any of ``others`` (m, d), in blocks of a few MB whatever n and m."""
-    near = np.zeros(len(points), dtype=bool)
-    block = 256
-    for i in range(0, len(points), block):
-        for j in range(0, len(others), block):
-            gap = np.abs(points[i : i + block, None, pos] - others[None, j : j + block, pos]).max(axis=2)
-            near[i : i + block] |= (gap <= APART).any(axis=1)
-    return near
 
 
 def _check(probe: Prober, radius: int, info: dict[str, Any]) -> str:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .local import IntArray, Prober, Spent, Walker, descend, pattern_search, race
+from .local import IntArray, Prober, Spent, Walker, descend, pattern_search, race, within_steps
 from .objective import CachedObjective, Objective
 from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult, build_result, call_back
 from .space import SearchSpace
@@ -178,8 +178,7 @@ def search_hints(probe: Prober, hints: IntArray, stride: int) -> list[Walker]:
 
 def _near(probe: Prober, point: IntArray, others: list[IntArray], spacing: int) -> bool:
     """Whether ``point`` is within ``spacing`` grid steps (Chebyshev, position axes) of any of ``others``."""
-    pos = probe.position_axes
-    return any(np.abs(point[pos] - o[pos]).max(initial=0) <= spacing for o in others)
+    return bool(others) and bool(within_steps(point[None], np.array(others), probe.position_axes, spacing)[0])
 
 
 def run(

@@ -33,6 +33,18 @@ TRACE_STEP = 2
 TRACE_AXIS_POINTS = 10
 
 
+def within_steps(points: IntArray, others: IntArray, axes: list[int], steps: int) -> NDArray[np.bool_]:
+    """Whether each of ``points`` (n, d) lies within ``steps`` grid steps (Chebyshev, on the
+    ``axes``) of any of ``others`` (m, d), in blocks of a few MB whatever n and m."""
+    near = np.zeros(len(points), dtype=bool)
+    block = 256
+    for i in range(0, len(points), block):
+        for j in range(0, len(others), block):
+            gap = np.abs(points[i : i + block, None, axes] - others[None, j : j + block, axes])
+            near[i : i + block] |= (gap.max(axis=2, initial=0) <= steps).any(axis=1)
+    return near
+
+
 class Spent(Exception):
     """The run is over: its budget (or the phase's share) is spent, every base is evaluated,
     or the callback asked to stop (``stopped``)."""
