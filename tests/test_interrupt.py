@@ -123,3 +123,27 @@ def test_a_signal_while_the_schema_is_built_ends_the_command_after_the_imports(
     assert cli.main(["map", "task.yaml"]) == STATUS[signal.SIGTERM]
     assert finished == ["imports"]
     assert capsys.readouterr().err.splitlines() == ["baseplace: error: terminated"]
+
+
+def test_a_warning_that_the_signal_caused_is_not_shown(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A signal that cuts an import short inside compiled code can come back as another exception,
+    which the library catches and turns into a warning (the plotting library's "Unable to import
+    Axes3D", seen in CI): the command ends as the signal, with its one line and no warning."""
+    import warnings
+
+    import baseplace.cli as cli
+    from baseplace.cli import commands, signals
+
+    def run(args: object) -> int:
+        warnings.warn("before the signal", UserWarning, stacklevel=1)
+        signals._received.append(signal.SIGINT)  # swallowed on its way, as in the library's import
+        warnings.warn("Unable to import Axes3D", UserWarning, stacklevel=1)
+        signals.check()
+        return 0
+
+    monkeypatch.setattr(commands, "run", run)
+    assert cli.main(["map", "task.yaml"]) == STATUS[signal.SIGINT]
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == ["baseplace: warning: before the signal", "baseplace: error: interrupted"]

@@ -354,7 +354,11 @@ def _run(raw: list[str], debug: bool) -> int:
 
 
 def _warn(message: Warning | str, category: type[Warning], *args: object, **kwargs: object) -> None:
-    """A warning as one line on stderr, with no source line (the file is in the message)."""
+    """A warning as one line on stderr, with no source line (the file is in the message); none
+    once a signal has come: the command is stopping, and a warning then is most likely the
+    signal's own doing (an import cut short inside compiled code that warns and goes on)."""
+    if signals.received() is not None:
+        return
     text = " ".join(str(message).split())
     print(f"baseplace: warning: {printable(text)}", file=sys.stderr)
 

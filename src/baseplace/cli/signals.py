@@ -6,8 +6,9 @@ An exception raised inside a callback from compiled code (numba's cache loader c
 Python) is swallowed by that code and printed as "Exception ignored". Such a swallowed signal is
 not lost: it is remembered here, kept off stderr, and raised again at the next progress step
 (:func:`check`) or when the command ends. Code that a raised signal would break in ways that
-print more than a line (pydantic building the task file's schema in compiled code panics) runs
-under :func:`deferred`: a signal there is raised as soon as the block ends.
+print more than a line runs under :func:`deferred`: a signal there is raised as soon as the block
+ends. Pydantic building the task file's schema in compiled code panics; the plotting library's
+imports turn an exception from their compiled code into a warning that 3-D axes are unavailable.
 """
 
 from __future__ import annotations
@@ -54,7 +55,9 @@ def deferred() -> Iterator[None]:
     """Remember a signal that comes in the block and raise it when the block ends (main thread).
 
     For code that a signal raised in the middle would break noisily: an older pydantic-core, its
-    schema half-built when the signal's exception reached it, panics with a page of Rust's output.
+    schema half-built when the signal's exception reached it, panics with a page of Rust's output;
+    the plotting library (3.8), its imports cut short inside compiled code, warns "Unable to
+    import Axes3D" and draws no 3-D figure.
     """
     _deferring.append(True)
     try:

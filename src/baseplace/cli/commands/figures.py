@@ -17,6 +17,7 @@ from ...io.taskfile import TaskFile
 from ...model.cell import Cell
 from ...model.task import Criterion
 from ...search import SearchResult
+from .. import signals
 
 
 def solve_figures(tf: TaskFile, result: study.Run, human: Evaluation, out: Path) -> list[str]:
@@ -34,7 +35,8 @@ def solve_figures(tf: TaskFile, result: study.Run, human: Evaluation, out: Path)
 def compare_figures(tf: TaskFile, comparison: study.Comparison, out: Path) -> list[str]:
     """``compare``'s figures: PACS's progress (Fig. 7), every search's convergence, the cost surfaces,
     and torques (Fig. 9) and the arm (Fig. 12) at the PACS base."""
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     written: list[str] = []
     pacs = comparison.runs[0]
@@ -86,7 +88,8 @@ def _search_progress_figure(
     tf: TaskFile, run: study.Run, cost_label: str, title: str, out: Path
 ) -> list[str]:
     """Best-so-far cost and base of one search per iteration (Fig. 7), as ``convergence``."""
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     result = run.result
     figure = plots.plot_search_progress(
@@ -118,7 +121,8 @@ def _placement_figures(tf: TaskFile, placements: list[tuple[str, Evaluation]], o
 
 
 def _torque_figure(tf: TaskFile, placements: list[tuple[str, Evaluation]], out: Path) -> list[str]:
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     profiles = [study.torque_profile(tf.robot, tf.task, ev, label) for label, ev in placements]
     panels = [
@@ -136,7 +140,8 @@ def _torque_figure(tf: TaskFile, placements: list[tuple[str, Evaluation]], out: 
 
 
 def _arm_figure(tf: TaskFile, placements: list[tuple[str, Evaluation]], out: Path) -> list[str]:
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     poses = [study.arm_poses(tf.robot, tf.task, ev, label) for label, ev in placements]
     figure = plots.plot_arm_3d(
@@ -162,7 +167,8 @@ def surface_figure(
     stem: str,
 ) -> list[str]:
     """The cost map's slice through the optimum (:func:`baseplace.study.surface_slice`), drawn."""
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     cut = study.surface_slice(maps, criterion, markers)
     if cut is None:

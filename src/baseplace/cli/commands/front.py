@@ -12,6 +12,7 @@ import numpy as np
 from ... import reports, study
 from ...io.taskfile import TaskFile
 from ...model.task import Criterion
+from .. import signals
 from ..output import emit
 from .shared import (
     check_reachable,
@@ -139,7 +140,8 @@ def _markers(
 def _figure(
     tf: TaskFile, front: study.Front, markers: list[tuple[str, dict[str, Any]]], keys: list[str], out: Path
 ) -> list[str]:
-    from ... import plots
+    with signals.deferred():  # the plotting library's imports (see signals.deferred)
+        from ... import plots
 
     labels = [study.OBJECTIVES[n][1] for n in front.objectives]
     points = [(label, [r[k] if r["feasible"] else np.nan for k in keys]) for label, r in markers]
