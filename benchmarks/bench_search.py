@@ -18,16 +18,20 @@ Tasks (choices ours, not the paper's):
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
 - The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
   place: x, y and yaw, with their cells), from their task files.
-- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 36 seeded random
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 48 seeded random
   tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``), grouped by twelve in
   the order they were added: ``auto`` was tuned on Example 1 and c00-c03; c04-c11 were added
   to see how far that holds; c12-c23 were added and measured before the change they then led
   to (the volume's searches from the bases seen); c24-c35 were added after it, and then used
-  to choose between two variants, so that none of the sets is held out any more.
+  to choose between two variants. c36-c47 were added next and measured before and after one
+  change (DE stops in a valley it finds), which was made on a synthetic test and not tuned on
+  them: they are the held-out set, until a change is chosen on them.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 36 minutes on 2 cores, most of
-it the exhaustive maps of the 37 volume tasks), or ``--quick`` for a smoke run.
+so that the run measures the searches, not the dynamics; about 48 minutes on 2 cores by the last
+run's rate, most of it the exhaustive maps of the 49 volume tasks), or ``--quick`` for a smoke
+run. ``--maps DIR`` keeps those maps in DIR and reads them back on the next run (delete DIR
+after a change to the evaluator: the maps are then stale).
 """
 
 from __future__ import annotations
@@ -207,19 +211,41 @@ def lookup_objective(cost_map: np.ndarray, space: SearchSpace):
     return objective
 
 
-def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = False) -> dict:
-    objective, space, initial, beneath = case.problem()
+def exhaustive_map(case: Case, objective, space: SearchSpace, maps: Path | None) -> tuple[np.ndarray, float]:
+    """The task's exhaustive cost map and the seconds it took; with ``maps``, read from
+    ``maps/NAME.npz`` when an earlier run left it there (the seconds are then that run's),
+    otherwise computed and left there."""
+    path = None if maps is None else maps / f"{case.name.replace(' ', '_')}.npz"
+    if path is not None and path.exists():
+        with np.load(path) as saved:
+            if saved["cost_map"].shape == space.shape:
+                return saved["cost_map"], float(saved["grid_s"])
     exhaustive = run_search("grid", objective, space, budget=None, max_points=space.size)
     assert exhaustive.cost_map is not None
-    opt = exhaustive.best_cost
-    feasible_costs = exhaustive.cost_map[np.isfinite(exhaustive.cost_map)]
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        scratch = path.with_name(path.stem + ".partial.npz")
+        np.savez(scratch, cost_map=exhaustive.cost_map, grid_s=exhaustive.wall_s)
+        scratch.replace(path)  # a killed run leaves no half-written map behind
+    return exhaustive.cost_map, exhaustive.wall_s
+
+
+def run_case(
+    case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = False, maps: Path | None = None
+) -> dict:
+    objective, space, initial, beneath = case.problem()
+    cost_map, grid_s = exhaustive_map(case, objective, space, maps)
+    # the first of ties, as the exhaustive search keeps it
+    best = int(np.argmin(np.where(np.isfinite(cost_map), cost_map, np.inf)))
+    opt = float(cost_map.ravel()[best])
+    feasible_costs = cost_map[np.isfinite(cost_map)]
     median = float(np.median(feasible_costs)) if feasible_costs.size else np.nan
     # Gaps are relative to the optimum, unless it is below 1% of the grid's median feasible cost,
     # as signed energies can cancel (Example 5, c03): then relative to that 1%, so that a base of
     # 0.05 J beside an optimum of 0.02 J does not count as 150% off.
     scale = max(opt, 0.01 * median)
     human = float(objective(space.bases(space.nearest_indices(initial))[None])[0])
-    search_objective = lookup_objective(exhaustive.cost_map, space) if lookup else objective
+    search_objective = lookup_objective(cost_map, space) if lookup else objective
     runs: dict[tuple[str, int], list[tuple[float, int, float, str]]] = {}
     for budget in budgets:
         for label, (method, params) in METHODS.items():
@@ -239,11 +265,11 @@ def run_case(case: Case, seeds: int, budgets: tuple[int, ...], lookup: bool = Fa
     return {
         "case": case,
         "optimum": opt,
-        "optimum_base": exhaustive.best_base,
+        "optimum_base": space.bases(space.unravel(np.int64(best))),
         "human": human,
         "scale": scale,
-        "feasible": float(np.mean(np.isfinite(exhaustive.cost_map))),
-        "grid_s": exhaustive.wall_s,
+        "feasible": float(np.mean(np.isfinite(cost_map))),
+        "grid_s": grid_s,
         "grid_points": space.size,
         "runs": runs,
     }
@@ -318,13 +344,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
     parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
     parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
-    parser.add_argument("--volume-tasks", type=int, default=36, help="random 3-D ones (default 36)")
+    parser.add_argument("--volume-tasks", type=int, default=48, help="random 3-D ones (default 48)")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",
         action="store_true",
         help="searches read the exhaustive cost map instead of simulating (fast; wall times "
         "then measure the search alone)",
+    )
+    parser.add_argument(
+        "--maps",
+        type=Path,
+        default=None,
+        help="folder that keeps the exhaustive cost maps between runs (read when there, else written)",
     )
     args = parser.parse_args(argv)
     seeds = args.seeds or (2 if args.quick else 10)
@@ -343,10 +375,10 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     if args.jobs > 1:
         with ProcessPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run_case, c, seeds, budgets, args.lookup) for c in cases]
+            futures = [pool.submit(run_case, c, seeds, budgets, args.lookup, args.maps) for c in cases]
             results = [f.result() for f in futures]
     else:
-        results = [run_case(c, seeds, budgets, args.lookup) for c in cases]
+        results = [run_case(c, seeds, budgets, args.lookup, args.maps) for c in cases]
     print_tasks(results)
     print_summary(results, budgets, seeds)
     if args.lookup:

@@ -7,8 +7,9 @@
    optimum and the cost map, certified :data:`~.result.EXACT`.
 3. Otherwise coarse-to-fine and differential evolution share the budget and the cache
    (:func:`shares`); in a volume whose best cost so far nearly vanishes (:data:`VALLEY_RATIO`),
-   DE gets less and the thin valleys through the best base and the next cheapest are traced
-   from end to end (:func:`_trace_valleys`); lines along each axis through the best base look
+   after coarse-to-fine or once DE has spent :data:`VALLEY_DE_SHARE` of the budget, DE stops
+   there and the thin valleys through the best base and the next cheapest are traced from end
+   to end (:func:`_trace_valleys`); lines along each axis through the best base look
    for an optimum on a face of the space (:func:`_axis_lines`), and a check evaluates every
    base within :func:`check_radius` grid steps of the best one, moving on to any cheaper base it finds,
    until it finds none (certified) or the budget is spent (:data:`~.result.NOT_CONFIRMED`). The
@@ -74,7 +75,8 @@ VALLEY_RATIO = 0.05
 #: left the valley).
 VALLEY_FLOOR = 0.1
 #: DE's share in a valley (instead of :data:`SHARES`; the traces may then spend all but the
-#: check's share) and how many valleys are traced at most.
+#: check's share; a valley that DE finds stops it once it has spent this much) and how many
+#: valleys are traced at most.
 VALLEY_DE_SHARE = 0.15
 TRACES = 3
 #: How far [grid steps, Chebyshev on the position axes] from the nodes traced so far a new
@@ -269,21 +271,32 @@ def _portfolio(
         lambda: coarse_to_fine.search(probe, rng, {}, first=first, hints=hints),
     )
     info["coarse_to_fine"] = _best_record(space, cache.best_cost, cache.best_flat)
-    floor = _valley_floor(probe, first)
+    median = _lattice_median(probe, first)
+    floor = _valley_floor(probe, median)
     info["valleys_traced"] = 0
     if floor is not None:
         de_share = VALLEY_DE_SHARE
     de_budget = min(int(de_share * total), total - cache.evaluations - reserve)
     if de_budget > 0:
+        # a valley that DE finds and coarse-to-fine did not gets the traces too: DE stops there,
+        # once it has spent what it gets in a valley
+        de_start = cache.evaluations
+
+        def found_valley(_: SearchResult) -> bool:
+            spent = cache.evaluations - de_start
+            return spent >= VALLEY_DE_SHARE * total and _valley_floor(probe, median) is not None
+
         found = de.run(
             lambda bases: probe.costs(space.nearest_indices(bases)),
             space,
             budget=de_budget,
             seed=int(rng.integers(2**63)),
             initial=initial,
+            callback=found_valley if floor is None and median is not None else None,
         )
         flat = int(space.ravel(found.best_indices)) if found.feasible else -1
         info["de"] = _best_record(space, found.best_cost, flat)
+        floor = _valley_floor(probe, median)
     if floor is not None:
         _phase(probe, total - reserve, lambda: _trace_valleys(probe, floor, info))
     _phase(probe, total - reserve, lambda: _axis_lines(probe, LINE_VALUES))
@@ -342,17 +355,23 @@ def _axis_lines(probe: Prober, count: int) -> None:
         descend(probe, points[k], float(costs[k]), 2)
 
 
-def _valley_floor(probe: Prober, lattice: coarse_to_fine.Lattice) -> float | None:
-    """The cost above which a valley's trace ends (:data:`VALLEY_FLOOR` of the median cost on
-    the first ``lattice``, an even sample of the space) when the space has three position axes
-    and its best cost so far is below :data:`VALLEY_RATIO` of that median (a positive one: the
-    test is for a cost that nearly vanishes); None otherwise."""
+def _lattice_median(probe: Prober, lattice: coarse_to_fine.Lattice) -> float | None:
+    """The median feasible cost on the first ``lattice`` (an even sample of the space) when the
+    space has three position axes and that median is positive; None otherwise."""
     costs = lattice.costs[np.isfinite(lattice.costs)]
-    if len(probe.position_axes) < 3 or probe.cache.best_flat < 0 or not len(costs):
+    if len(probe.position_axes) < 3 or not len(costs):
         return None
     median = float(np.median(costs))
-    near_zero = 0.0 < median and probe.cache.best_cost < VALLEY_RATIO * median
-    return VALLEY_FLOOR * median if near_zero else None
+    return median if median > 0.0 else None
+
+
+def _valley_floor(probe: Prober, median: float | None) -> float | None:
+    """The cost above which a valley's trace ends (:data:`VALLEY_FLOOR` of the lattice's
+    ``median``, :func:`_lattice_median`) when the best cost so far is below
+    :data:`VALLEY_RATIO` of that median (the cost nearly vanishes somewhere); None otherwise."""
+    if median is None or probe.cache.best_flat < 0:
+        return None
+    return VALLEY_FLOOR * median if probe.cache.best_cost < VALLEY_RATIO * median else None
 
 
 def _trace_valleys(probe: Prober, floor: float, info: dict[str, Any]) -> None:
