@@ -30,8 +30,8 @@ Tasks (choices ours, not the paper's):
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
 so that the run measures the searches, not the dynamics; about 48 minutes on 2 cores by the last
 run's rate, most of it the exhaustive maps of the 49 volume tasks), or ``--quick`` for a smoke
-run. ``--maps DIR`` keeps those maps in DIR and reads them back on the next run (delete DIR
-after a change to the evaluator: the maps are then stale).
+run. ``--maps DIR`` keeps those maps in DIR and reads them back on the next run, for the same
+tasks (delete DIR after a change to the evaluator or a robot: the maps are then stale).
 """
 
 from __future__ import annotations
@@ -213,19 +213,21 @@ def lookup_objective(cost_map: np.ndarray, space: SearchSpace):
 
 def exhaustive_map(case: Case, objective, space: SearchSpace, maps: Path | None) -> tuple[np.ndarray, float]:
     """The task's exhaustive cost map and the seconds it took; with ``maps``, read from
-    ``maps/NAME.npz`` when an earlier run left it there (the seconds are then that run's),
-    otherwise computed and left there."""
+    ``maps/NAME.npz`` when an earlier run left it there for the same task (its definition and,
+    for a shipped example, its file's text; the seconds are then that run's), otherwise
+    computed and left there."""
     path = None if maps is None else maps / f"{case.name.replace(' ', '_')}.npz"
+    fingerprint = repr(case) + ((EXAMPLES_DIR / case.file).read_text() if case.file else "")
     if path is not None and path.exists():
         with np.load(path) as saved:
-            if saved["cost_map"].shape == space.shape:
+            if str(saved["fingerprint"]) == fingerprint and saved["cost_map"].shape == space.shape:
                 return saved["cost_map"], float(saved["grid_s"])
     exhaustive = run_search("grid", objective, space, budget=None, max_points=space.size)
     assert exhaustive.cost_map is not None
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
         scratch = path.with_name(path.stem + ".partial.npz")
-        np.savez(scratch, cost_map=exhaustive.cost_map, grid_s=exhaustive.wall_s)
+        np.savez(scratch, cost_map=exhaustive.cost_map, grid_s=exhaustive.wall_s, fingerprint=fingerprint)
         scratch.replace(path)  # a killed run leaves no half-written map behind
     return exhaustive.cost_map, exhaustive.wall_s
 

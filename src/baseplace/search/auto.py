@@ -6,11 +6,12 @@
 2. A space within the limit is evaluated whole (the lattice is not evaluated twice): the exact
    optimum and the cost map, certified :data:`~.result.EXACT`.
 3. Otherwise coarse-to-fine and differential evolution share the budget and the cache
-   (:func:`shares`); in a volume whose best cost so far nearly vanishes (:data:`VALLEY_RATIO`),
-   after coarse-to-fine or once DE has spent :data:`VALLEY_DE_SHARE` of the budget, DE stops
-   there and the thin valleys through the best base and the next cheapest are traced from end
-   to end (:func:`_trace_valleys`); lines along each axis through the best base look
-   for an optimum on a face of the space (:func:`_axis_lines`), and a check evaluates every
+   (:func:`shares`); in a volume whose best cost nearly vanishes (:data:`VALLEY_RATIO`) after
+   coarse-to-fine, DE gets :data:`VALLEY_DE_SHARE` of the budget, and where DE is the first to
+   find such a base it stops once it has spent that share; then the thin valleys through the
+   best base and the next cheapest are traced from end to end (:func:`_trace_valleys`); lines
+   along each axis through the best base look for an optimum on a face of the space
+   (:func:`_axis_lines`), and a check evaluates every
    base within :func:`check_radius` grid steps of the best one, moving on to any cheaper base it finds,
    until it finds none (certified) or the budget is spent (:data:`~.result.NOT_CONFIRMED`). The
    certificate also says whether the two searches, which start from nothing in common, ended
