@@ -74,7 +74,7 @@ test-min: $(MIN_STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_dynamics.py
-	$(BIN)/python benchmarks/bench_search.py
+	$(BIN)/python benchmarks/bench_search.py --jobs 2 --lookup
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_ik.py
 	$(BIN)/python benchmarks/bench_urdf.py

@@ -28,10 +28,11 @@ Tasks (choices ours, not the paper's):
   them: they are the held-out set, until a change is chosen on them.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 48 minutes on 2 cores by the last
-run's rate, most of it the exhaustive maps of the 49 volume tasks), or ``--quick`` for a smoke
-run. ``--maps DIR`` keeps those maps in DIR and reads them back on the next run, for the same
-tasks (delete DIR after a change to the evaluator or a robot: the maps are then stale).
+so that the run measures the searches, not the dynamics; about 40 minutes on 2 cores, most of
+it the exhaustive maps of the 49 volume tasks: 16 minutes with those maps kept from an earlier
+run), or ``--quick`` for a smoke run. ``--maps DIR`` keeps those maps in DIR and reads them
+back on the next run, for the same tasks (delete DIR after a change to the evaluator or a
+robot: the maps are then stale).
 """
 
 from __future__ import annotations
