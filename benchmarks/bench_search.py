@@ -18,19 +18,23 @@ Tasks (choices ours, not the paper's):
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
 - The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
   place: x, y and yaw, with their cells), from their task files.
-- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 48 seeded random
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 60 seeded random
   tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``), grouped by twelve in
   the order they were added: ``auto`` was tuned on Example 1 and c00-c03; c04-c11 were added
   to see how far that holds; c12-c23 were added and measured before the change they then led
   to (the volume's searches from the bases seen); c24-c35 were added after it, and then used
   to choose between two variants. c36-c47 were added next and measured before and after one
   change (DE stops in a valley it finds), which was made on a synthetic test and not tuned on
-  them: they are the held-out set, until a change is chosen on them.
+  them. c48-c59 were added after that and measured before anything was changed at 2,000
+  evaluations; they are the held-out set, until a change is chosen on them.
+
+Every task also gets ``auto`` with no budget given (``dflt``: its default, 500 on a plane,
+10,000 in a volume), as ``solve`` runs it.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about 40 minutes on 2 cores, most of
-it the exhaustive maps of the 49 volume tasks: 16 minutes with those maps kept from an earlier
-run), or ``--quick`` for a smoke run. ``--maps DIR`` keeps those maps in DIR and reads them
+so that the run measures the searches, not the dynamics; about an hour on 2 cores, half of it
+the exhaustive maps of the 61 volume tasks: about 30 minutes with those maps kept from an
+earlier run), or ``--quick`` for a smoke run. ``--maps DIR`` keeps those maps in DIR and reads them
 back on the next run, for the same tasks (delete DIR after a change to the evaluator or a
 robot: the maps are then stale).
 """
@@ -62,6 +66,9 @@ METHODS: dict[str, tuple[str, dict]] = {
     "auto": ("auto", {"max_exhaustive": 0}),
 }
 BUDGETS = (100, 250, 500, 1000, 2000)
+#: The budget key of ``auto``'s runs with no budget given (its default: 500 on a plane, 10,000
+#: in a volume), which every task gets too.
+DEFAULT = 0
 SHOULDER_M = 1.0  # paper-arm: the shoulder is 1 m above the base
 REACH_M = (0.15, 1.95)  # kept inside the arm's 0..2 m reach from the shoulder
 DOWN = np.diag([1.0, -1.0, -1.0])  # a tool pointing down: roll 180 deg
@@ -263,8 +270,12 @@ def run_case(
                     **params,
                     **({"starts": beneath} if method == "auto" else {}),
                 )
-                gap = 100.0 * (r.best_cost - opt) / scale if np.isfinite(r.best_cost) else np.inf
-                runs.setdefault((label, budget), []).append((gap, r.evaluations, r.wall_s, r.certificate))
+                runs.setdefault((label, budget), []).append(_scored(r, opt, scale))
+    for seed in range(seeds):
+        r = run_search(
+            "auto", search_objective, space, seed=seed, initial=initial, starts=beneath, **METHODS["auto"][1]
+        )
+        runs.setdefault(("auto", DEFAULT), []).append(_scored(r, opt, scale))
     return {
         "case": case,
         "optimum": opt,
@@ -276,6 +287,12 @@ def run_case(
         "grid_points": space.size,
         "runs": runs,
     }
+
+
+def _scored(r, optimum: float, scale: float) -> tuple[float, int, float, str]:
+    """A run's gap [%], distinct evaluations, wall time [s] and certificate."""
+    gap = 100.0 * (r.best_cost - optimum) / scale if np.isfinite(r.best_cost) else np.inf
+    return gap, r.evaluations, r.wall_s, r.certificate
 
 
 def print_tasks(results: list[dict]) -> None:
@@ -313,21 +330,21 @@ def print_summary(results: list[dict], budgets: tuple[int, ...], seeds: int) -> 
     print("-" * len(head))
     for group, members in groups.items():
         label = f"{group} ({len(members)})"
-        for budget in budgets:
-            for method in METHODS:
+        for budget in (*budgets, DEFAULT):
+            for method in METHODS if budget != DEFAULT else ("auto",):
                 rows = [r for res in members for r in res["runs"][(method, budget)]]
                 gaps = np.array([r[0] for r in rows])
                 evals = np.array([r[1] for r in rows])
                 wall = np.array([r[2] for r in rows])
                 print(
-                    f"{label:22s} {method:7s} {budget:6d} {len(gaps):5d} {np.median(gaps):7.2f}% "
+                    f"{label:22s} {method:7s} {_budget(budget):>6s} {len(gaps):5d} {np.median(gaps):7.2f}% "
                     f"{np.percentile(gaps, 90):7.2f}% {np.max(gaps):7.2f}% "
                     f"{100 * np.mean(gaps <= 1e-9):4.0f}% {np.median(evals):6.0f} {np.median(wall):7.3f}"
                 )
             print()
     print("auto's certificates (share of runs; 'agree': both searches ended at the certified base):")
     for group, members in groups.items():
-        for budget in budgets:
+        for budget in (*budgets, DEFAULT):
             rows = [r for res in members for r in res["runs"][("auto", budget)]]
             kinds: dict[str, list[float]] = {}
             for gap, _, _, cert in rows:
@@ -337,7 +354,11 @@ def print_summary(results: list[dict], budgets: tuple[int, ...], seeds: int) -> 
                 f"{k} {100 * len(v) / len(rows):.0f}% (worst gap {max(v):.2f}%)"
                 for k, v in sorted(kinds.items())
             )
-            print(f"  {group:22s} {budget:6d}: {text}")
+            print(f"  {group:22s} {_budget(budget):>7s}: {text}")
+
+
+def _budget(budget: int) -> str:
+    return "dflt" if budget == DEFAULT else str(budget)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -347,7 +368,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
     parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
     parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
-    parser.add_argument("--volume-tasks", type=int, default=48, help="random 3-D ones (default 48)")
+    parser.add_argument("--volume-tasks", type=int, default=60, help="random 3-D ones (default 60)")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",

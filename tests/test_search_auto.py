@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_helpers import quadratic, small_space
 
-from baseplace.search import CachedObjective, SearchSpace, run_search
+from baseplace.search import AUTO_DEFAULT_BUDGETS, CachedObjective, SearchSpace, run_search
 from baseplace.search.auto import APART, _search_apart, check_radius, default_budget
 from baseplace.search.local import TRACE_STEP, Prober, trace_valley
 from baseplace.search.result import EXACT, NOT_CONFIRMED, ParameterError
@@ -224,7 +224,7 @@ def test_an_optimum_on_the_far_face_of_a_volume_is_found(seed: int) -> None:
     space = SearchSpace.from_ranges({"x": "-1:0.04:1", "y": "-1:0.04:1", "z": "-0.5:0.02:0.5"})
     truth = exhaustive(face, space)
     assert truth.best_cost == 2.0 and np.sum(truth.cost_map == 2.0) == 3  # of 132,651 bases
-    found = run_search("auto", face, space, seed=seed, max_exhaustive=0)  # 2,000 evaluations
+    found = run_search("auto", face, space, budget=2000, seed=seed, max_exhaustive=0)
     assert found.best_cost == truth.best_cost
     assert found.info["valleys_traced"] == 0  # its cost vanishes nowhere: nothing traced
 
@@ -237,10 +237,19 @@ def two_valleys_truth():
 @pytest.mark.parametrize("seed", range(4))
 def test_the_best_node_of_a_thin_valley_is_found_by_tracing_it(seed: int, two_valleys_truth) -> None:
     # before the valleys were traced, 1 of 10 seeds found it (the others ended 0.03-0.13 above)
-    found = run_search("auto", two_valleys, volume(), seed=seed, max_exhaustive=0)  # 2,000
+    found = run_search("auto", two_valleys, volume(), budget=2000, seed=seed, max_exhaustive=0)
     assert found.info["valleys_traced"] >= 2  # the straight one, whose floor is cheaper, too
     assert found.best_cost == two_valleys_truth.best_cost
     np.testing.assert_array_equal(found.best_indices, two_valleys_truth.best_indices)
+
+
+def test_a_volume_given_no_budget_gets_the_larger_default(two_valleys_truth) -> None:
+    """In a volume ``auto`` spends more than the 2,000 evaluations of our target there (the
+    default is :data:`AUTO_DEFAULT_BUDGETS`), and a plane keeps its 500."""
+    found = run_search("auto", two_valleys, volume(), seed=0, max_exhaustive=0)
+    assert 2000 < found.evaluations <= AUTO_DEFAULT_BUDGETS[3] == default_budget(volume())
+    assert found.best_cost == two_valleys_truth.best_cost
+    assert default_budget(plane_space()) == AUTO_DEFAULT_BUDGETS[2] < found.evaluations
 
 
 def test_a_valley_that_de_finds_is_traced(two_valleys_truth, monkeypatch) -> None:
@@ -252,7 +261,7 @@ def test_a_valley_that_de_finds_is_traced(two_valleys_truth, monkeypatch) -> Non
     monkeypatch.setattr(coarse_to_fine, "search", lambda *args, **kwargs: None)
     hits = 0
     for seed in range(30):
-        found = run_search("auto", two_valleys, volume(), seed=seed, max_exhaustive=0)  # 2,000
+        found = run_search("auto", two_valleys, volume(), budget=2000, seed=seed, max_exhaustive=0)
         hits += found.best_cost == two_valleys_truth.best_cost
     assert hits >= 22
 

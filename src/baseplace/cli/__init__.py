@@ -127,12 +127,13 @@ def _dask_address(text: str) -> str:
 def build_parser() -> argparse.ArgumentParser:
     # the tables of names load here, not on import, so that the module imports in milliseconds
     from ..model.task import CRITERIA
-    from ..search import DEFAULT_BUDGET, METHODS
+    from ..search import AUTO_DEFAULT_BUDGETS, DEFAULT_BUDGET, METHODS
     from ..search.grid import DEFAULT_MAX_GRID
 
     pacs = METHODS["pacs"].parameters
     budget_help = (
-        f"distinct evaluations (default {DEFAULT_BUDGET}; auto: 500 on 2-D spaces, 2000 on larger; "
+        f"distinct evaluations (default {DEFAULT_BUDGET}; auto: {AUTO_DEFAULT_BUDGETS[2]} on 2-D "
+        f"spaces, {AUTO_DEFAULT_BUDGETS[3]} on larger; "
         f"PACS: {int(pacs['max_iterations'] or 0)} iterations x {int(pacs['n_ants'] or 0)} ants)"
     )
     common = _Parser(add_help=False)

@@ -12,9 +12,10 @@ from .pacs import global_pheromone_update, local_pheromone_update, select_value
 from .registry import METHODS, Method, method, run_search
 from .result import Callback, ParameterError, SearchResult
 from .space import SWEEP_CHUNK, SearchSpace, parse_range
-from .strategy import DEFAULT_BUDGET, Strategy
+from .strategy import AUTO_DEFAULT_BUDGETS, DEFAULT_BUDGET, Strategy
 
 __all__ = [
+    "AUTO_DEFAULT_BUDGETS",
     "DEFAULT_BUDGET",
     "METHODS",
     "SWEEP_CHUNK",

@@ -48,7 +48,7 @@ from .result import (
     call_back,
 )
 from .space import SWEEP_CHUNK, SearchSpace
-from .strategy import check_budget, make_rng
+from .strategy import AUTO_DEFAULT_BUDGETS, check_budget, make_rng
 
 #: Values along each position axis at which :func:`_axis_lines` probes through the best base
 #: (both ends included): optima often lie on a face of the space (the highest pedestal, the
@@ -94,10 +94,10 @@ def shares(space: SearchSpace) -> tuple[float, float]:
 
 
 def default_budget(space: SearchSpace) -> int:
-    """Distinct evaluations of ``auto`` given no budget: 500 on a space with at most two free
-    coordinates, 2,000 on more."""
+    """Distinct evaluations of ``auto`` given no budget
+    (:data:`~.strategy.AUTO_DEFAULT_BUDGETS`)."""
     free = sum(n > 1 for n in space.shape)
-    return 500 if free <= 2 else 2000
+    return AUTO_DEFAULT_BUDGETS[min(max(free, 2), 3)]
 
 
 def check_radius(space: SearchSpace) -> int:

@@ -21,6 +21,12 @@ from .result import STOPPED_BY_CALLBACK, Callback, ParameterError, SearchResult,
 #: Distinct evaluations of a search that is given no budget.
 DEFAULT_BUDGET = 500
 
+#: ``auto``'s distinct evaluations given no budget: on a plane (at most 2 free coordinates) and
+#: in a volume (3 or more). In the benchmark's million-base volumes (benchmarks/bench_search.py,
+#: 61 tasks x 10 seeds) 2,000 leave one run in five above the optimum, some by 5-76%; 10,000,
+#: 1% of such a space and about 2 s of this machine, leave 8 of 610, all in two thin valleys.
+AUTO_DEFAULT_BUDGETS = {2: 500, 3: 10_000}
+
 #: Consecutive iterations that evaluate no new base after which a run ends: its best can change
 #: only through a new base, so a run that keeps asking for known ones (a converged colony on a
 #: small space, a budget far above the space) has nothing left to find. Far above what a run
