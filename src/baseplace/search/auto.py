@@ -87,17 +87,22 @@ APART = 5
 APART_STEP = 2
 
 
+def _plane_or_volume(space: SearchSpace) -> int:
+    """2 for a space of at most two free coordinates, 3 for one of more: the key of
+    :data:`SHARES` and :data:`~.strategy.AUTO_DEFAULT_BUDGETS`."""
+    free = sum(n > 1 for n in space.shape)
+    return min(max(free, 2), 3)
+
+
 def shares(space: SearchSpace) -> tuple[float, float]:
     """The budget's shares for coarse-to-fine and DE on ``space`` (:data:`SHARES`)."""
-    free = sum(n > 1 for n in space.shape)
-    return SHARES[min(max(free, 2), 3)]
+    return SHARES[_plane_or_volume(space)]
 
 
 def default_budget(space: SearchSpace) -> int:
     """Distinct evaluations of ``auto`` given no budget
     (:data:`~.strategy.AUTO_DEFAULT_BUDGETS`)."""
-    free = sum(n > 1 for n in space.shape)
-    return AUTO_DEFAULT_BUDGETS[min(max(free, 2), 3)]
+    return AUTO_DEFAULT_BUDGETS[_plane_or_volume(space)]
 
 
 def check_radius(space: SearchSpace) -> int:
