@@ -15,19 +15,33 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import MINIMAL_TASK
+from helpers import MEASURED, MINIMAL_TASK
+
+from baseplace.cli import signals
 
 #: Exit status per signal, as a shell reports a process that stopped on it.
 STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 
 def _start(task: Path, out: Path) -> subprocess.Popen[str]:
+    # -X faulthandler: a process that hangs shows every thread's stack on SIGABRT (_communicate)
+    command = ["map", str(task), "--out", str(out), "--quiet"]
     return subprocess.Popen(
-        [sys.executable, "-m", "baseplace.cli", "map", str(task), "--out", str(out), "--quiet"],
+        [sys.executable, "-X", "faulthandler", "-m", "baseplace.cli", *command],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
+
+
+def _communicate(proc: subprocess.Popen[str], timeout_s: float) -> tuple[str, str]:
+    """The process's stdout and stderr once it has ended; a process still alive after
+    ``timeout_s`` fails the test with its threads' stacks."""
+    try:
+        return proc.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGABRT)
+        pytest.fail(f"still running after {timeout_s} s; its stacks:\n{proc.communicate()[1]}")
 
 
 def _check_complete(out: Path) -> None:
@@ -49,7 +63,7 @@ def test_the_first_run_compiles(tmp_path: Path) -> None:
     task = tmp_path / "example3.yaml"
     task.write_text(MINIMAL_TASK)
     proc = _start(task, tmp_path / "out")
-    _, err = proc.communicate(timeout=600)
+    _, err = _communicate(proc, 600)
     assert proc.returncode == 0, err
 
 
@@ -64,7 +78,11 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
         proc = _start(task, out)
         time.sleep(float(rng.uniform(0.8, 4.0)))
         proc.send_signal(which)
-        _, err = proc.communicate(timeout=300)
+        sent = time.perf_counter()
+        _, err = _communicate(proc, 300)
+        stop_s = time.perf_counter() - sent
+        if stop_s > signals.CLEANUP_GRACE_S:  # the watchdog ended it (not a failure: a figure)
+            MEASURED.append(f"test_interrupt seed {seed}: a {which.name} took {stop_s:.0f} s to end the run")
         lines = err.splitlines()
         assert proc.returncode in (0, STATUS[which]), (attempt, proc.returncode, lines)
         assert len(lines) <= 1 and not any("Traceback" in line for line in lines), lines
@@ -73,10 +91,73 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
             assert lines == [f"baseplace: error: {word}"], lines
         _check_complete(out)
     final = _start(task, out)
-    _, err = final.communicate(timeout=600)
+    _, err = _communicate(final, 600)
     assert final.returncode == 0, err
     _check_complete(out)
     assert (out / "map.npz").is_file() and not (out / "map.sweep").exists()
+
+
+#: A command whose clean-up after a signal never ends (the watchdog's grace made short).
+STUCK_CLEANUP = """
+import sys, time
+from baseplace.cli import signals
+signals.CLEANUP_GRACE_S = float(sys.argv[1])
+with signals.handled(own_process=True):
+    try:
+        print("ready", flush=True)
+        time.sleep(60)
+    finally:
+        while True:  # a clean-up stuck for good; the watchdog ends the process
+            try:
+                time.sleep(60)
+            except KeyboardInterrupt:
+                pass
+"""
+
+
+@pytest.mark.parametrize("which", [signal.SIGINT, signal.SIGTERM])
+def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(which: signal.Signals) -> None:
+    grace_s = 1.0
+    proc = subprocess.Popen(
+        [sys.executable, "-c", STUCK_CLEANUP, str(grace_s)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    proc.send_signal(which)
+    sent = time.perf_counter()
+    _, err = _communicate(proc, 60)
+    assert time.perf_counter() - sent >= grace_s
+    assert proc.returncode == STATUS[which]
+    word = "interrupted" if which == signal.SIGINT else "terminated"
+    assert err.splitlines() == [f"baseplace: error: {word}"]
+
+
+#: A command whose clean-up after a signal ends within the watchdog's grace.
+QUICK_CLEANUP = """
+import sys, time
+from baseplace.cli import signals
+signals.CLEANUP_GRACE_S = float(sys.argv[1])
+with signals.handled(own_process=True):
+    try:
+        print("ready", flush=True)
+        time.sleep(60)
+    except KeyboardInterrupt:
+        time.sleep(float(sys.argv[1]) / 4)
+        print("cleaned", flush=True)
+sys.exit(7)
+"""
+
+
+def test_a_clean_up_within_the_grace_ends_as_the_command_says() -> None:
+    proc = subprocess.Popen(
+        [sys.executable, "-c", QUICK_CLEANUP, "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    proc.send_signal(signal.SIGTERM)
+    out, err = _communicate(proc, 60)
+    assert (proc.returncode, out, err) == (7, "cleaned\n", "")
 
 
 @pytest.mark.parametrize("error", [ValueError("can't close the ZIP file"), OSError(5, "I/O error")])

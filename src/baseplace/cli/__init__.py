@@ -303,6 +303,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         stop = exc if isinstance(exc, signals.Interrupted) else signals.Interrupted(signal.SIGINT)
         status = _fail(stop.word, status=stop.status)
+        signals.reported()
         if argv is None:
             _end_now(status)
         return status

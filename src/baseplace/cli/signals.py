@@ -9,10 +9,15 @@ not lost: it is remembered here, kept off stderr, and raised again at the next p
 print more than a line runs under :func:`deferred`: a signal there is raised as soon as the block
 ends. Pydantic building the task file's schema in compiled code panics; the plotting library's
 imports turn an exception from their compiled code into a warning that 3-D axes are unavailable.
+
+The program's own process ends at the latest :data:`CLEANUP_GRACE_S` after the first signal,
+with the same line and status, even when the clean-up never finishes (:func:`_watch`): in CI, a
+run once stayed alive for more than 300 s after a SIGTERM, and the cause was not found.
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -40,14 +45,46 @@ class Interrupted(KeyboardInterrupt):
         return "terminated" if self.signum == signal.SIGTERM else "interrupted"
 
 
+#: Seconds that the clean-up after a signal may take (files removed, a Dask cluster closed)
+#: before the program's own process ends anyway.
+CLEANUP_GRACE_S = 30.0
+
 _received: list[int] = []  # the signals received while the handlers are installed
 _deferring: list[bool] = []  # non-empty inside deferred(): a signal is remembered, not raised
+_signalled = threading.Event()  # set by the first signal: the watchdog starts counting
+_finished = threading.Event()  # set when the handlers are removed: the watchdog stops
+_reported: list[bool] = []  # non-empty once the command's last line is written
 
 
 def _handle(signum: int, frame: object) -> None:
     _received.append(signum)
+    _signalled.set()  # takes no lock that the interrupted main thread could hold
     if not _deferring:
         raise Interrupted(signum)
+
+
+def _watch() -> None:
+    """The watchdog of the program's own process: once a signal has come, wait for the command
+    to end, and end the process if it has not within :data:`CLEANUP_GRACE_S`.
+
+    A thread of its own, started before any signal (a thread started inside the handler could
+    wait for a lock that the interrupted main thread holds). It writes the command's line
+    unless the main thread has, straight to the file descriptor (the stream's lock may be held
+    by the stuck thread). Files being written then are left as a SIGKILL leaves them: a
+    temporary file beside its target, which the next run does not read.
+    """
+    _signalled.wait()
+    if _finished.wait(CLEANUP_GRACE_S):
+        return
+    stop = Interrupted(_received[0])
+    if not _reported:
+        os.write(2, f"baseplace: error: {stop.word}\n".encode())
+    os._exit(stop.status)
+
+
+def reported() -> None:
+    """Record that the command's last line (the signal's) has been written."""
+    _reported.append(True)
 
 
 @contextmanager
@@ -97,6 +134,11 @@ def handled(own_process: bool) -> Iterator[None]:
         yield
         return
     _received.clear()
+    _reported.clear()
+    _signalled.clear()
+    _finished.clear()
+    if own_process:
+        threading.Thread(target=_watch, name="baseplace-watchdog", daemon=True).start()
     previous = {s: signal.signal(s, _handle) for s in EXIT_STATUS}
     previous_hook = sys.unraisablehook
     sys.unraisablehook = _quiet_unraisable(previous_hook)
@@ -106,3 +148,5 @@ def handled(own_process: bool) -> Iterator[None]:
         for s, handler in previous.items():
             signal.signal(s, signal.SIG_IGN if own_process else handler)
         sys.unraisablehook = previous_hook
+        if not (own_process and _received):
+            _finished.set()  # after a signal, the watchdog guards the process's exit too
