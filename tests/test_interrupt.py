@@ -81,20 +81,37 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
         sent = time.perf_counter()
         _, err = _communicate(proc, 300)
         stop_s = time.perf_counter() - sent
-        if stop_s > signals.CLEANUP_GRACE_S:  # the watchdog ended it (not a failure: a figure)
-            MEASURED.append(f"test_interrupt seed {seed}: a {which.name} took {stop_s:.0f} s to end the run")
         lines = err.splitlines()
         assert proc.returncode in (0, STATUS[which]), (attempt, proc.returncode, lines)
         assert len(lines) <= 1 and not any("Traceback" in line for line in lines), lines
         if proc.returncode:
             word = "interrupted" if which == signal.SIGINT else "terminated"
-            assert lines == [f"baseplace: error: {word}"], lines
+            stuck = _stuck_stacks(lines[0]) if lines else None
+            if stuck is None:
+                assert lines == [f"baseplace: error: {word}"], lines
+            else:  # the watchdog ended it: a fault to find, shown among the measured figures
+                assert lines[0].startswith(f"baseplace: error: {word} ("), lines
+                MEASURED.append(
+                    f"test_interrupt seed {seed}: {which.name} ended after {stop_s:.0f} s\n{stuck}"
+                )
+                continue  # a run cut short can leave a temporary file, as SIGKILL does
         _check_complete(out)
     final = _start(task, out)
     _, err = _communicate(final, 600)
     assert final.returncode == 0, err
     _check_complete(out)
     assert (out / "map.npz").is_file() and not (out / "map.sweep").exists()
+
+
+def _stuck_stacks(line: str) -> str | None:
+    """The threads' stacks that a run cut short by the watchdog names in its line (the file is
+    removed), or None for a line without them."""
+    if signals.STACKS_AT not in line:
+        return None
+    path = Path(line.split(signals.STACKS_AT, 1)[1].rstrip(")"))
+    stacks = path.read_text()
+    path.unlink()
+    return stacks
 
 
 #: A command whose clean-up after a signal never ends (the watchdog's grace made short).
@@ -115,8 +132,12 @@ with signals.handled(own_process=True):
 """
 
 
+@pytest.mark.parametrize("repeats", [1, 3])
 @pytest.mark.parametrize("which", [signal.SIGINT, signal.SIGTERM])
-def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(which: signal.Signals) -> None:
+def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(
+    which: signal.Signals, repeats: int
+) -> None:
+    """Also when the signal comes again while the clean-up runs (Ctrl-C pressed three times)."""
     grace_s = 1.0
     proc = subprocess.Popen(
         [sys.executable, "-c", STUCK_CLEANUP, str(grace_s)],
@@ -127,11 +148,17 @@ def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(which: si
     assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
     proc.send_signal(which)
     sent = time.perf_counter()
+    for _ in range(repeats - 1):
+        time.sleep(0.05)
+        proc.send_signal(which)
     _, err = _communicate(proc, 60)
     assert time.perf_counter() - sent >= grace_s
     assert proc.returncode == STATUS[which]
     word = "interrupted" if which == signal.SIGINT else "terminated"
-    assert err.splitlines() == [f"baseplace: error: {word}"]
+    (line,) = err.splitlines()
+    assert line.startswith(f"baseplace: error: {word} (the clean-up was still running 1 s later")
+    stacks = _stuck_stacks(line)
+    assert stacks is not None and "in <module>" in stacks and "time.sleep" not in line
 
 
 #: A command whose clean-up after a signal ends within the watchdog's grace.

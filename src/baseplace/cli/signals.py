@@ -21,6 +21,7 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -51,14 +52,13 @@ CLEANUP_GRACE_S = 30.0
 
 _received: list[int] = []  # the signals received while the handlers are installed
 _deferring: list[bool] = []  # non-empty inside deferred(): a signal is remembered, not raised
-_signalled = threading.Event()  # set by the first signal: the watchdog starts counting
-_finished = threading.Event()  # set when the handlers are removed: the watchdog stops
+_finished: list[bool] = []  # non-empty once the handlers are removed: the watchdog stops
 _reported: list[bool] = []  # non-empty once the command's last line is written
+_WATCH_EVERY_S = 0.25  # how often the watchdog looks
 
 
 def _handle(signum: int, frame: object) -> None:
     _received.append(signum)
-    _signalled.set()  # takes no lock that the interrupted main thread could hold
     if not _deferring:
         raise Interrupted(signum)
 
@@ -67,19 +67,51 @@ def _watch() -> None:
     """The watchdog of the program's own process: once a signal has come, wait for the command
     to end, and end the process if it has not within :data:`CLEANUP_GRACE_S`.
 
-    A thread of its own, started before any signal (a thread started inside the handler could
-    wait for a lock that the interrupted main thread holds). It writes the command's line
-    unless the main thread has, straight to the file descriptor (the stream's lock may be held
-    by the stuck thread). Files being written then are left as a SIGKILL leaves them: a
-    temporary file beside its target, which the next run does not read.
+    A thread of its own, started before any signal, that looks at the signals received every
+    :data:`_WATCH_EVERY_S`: the handler takes no lock to wake it, since a second signal can come
+    while the first one's handler holds it. It writes every thread's stack to a file, and the
+    command's line, which names the file, unless the main thread has written its own; straight
+    to the file descriptor (the stream's lock may be held by the stuck thread). Files being
+    written then are left as a SIGKILL leaves them: a temporary file beside its target, which
+    the next run does not read.
     """
-    _signalled.wait()
-    if _finished.wait(CLEANUP_GRACE_S):
-        return
+    while not _received:
+        time.sleep(_WATCH_EVERY_S)
+    deadline = time.monotonic() + CLEANUP_GRACE_S
+    while time.monotonic() < deadline:
+        if _finished:
+            return
+        time.sleep(_WATCH_EVERY_S)
     stop = Interrupted(_received[0])
+    stacks = _write_stacks()
     if not _reported:
-        os.write(2, f"baseplace: error: {stop.word}\n".encode())
+        line = f"baseplace: error: {stop.word} ({stuck_words(stacks)})"
+        os.write(2, (line + "\n").encode())
     os._exit(stop.status)
+
+
+#: In the line of a command cut short by the watchdog, what comes before the stacks' file.
+STACKS_AT = "its threads' stacks: "
+
+
+def stuck_words(stacks: str) -> str:
+    """What the line of a command cut short by the watchdog adds after its word."""
+    return f"the clean-up was still running {CLEANUP_GRACE_S:g} s later; {STACKS_AT}{stacks}"
+
+
+def _write_stacks() -> str:
+    """Every thread's stack, into a file of the temporary folder (for a report of the fault); its
+    path, or why there is none."""
+    import faulthandler
+    import tempfile
+
+    path = os.path.join(tempfile.gettempdir(), f"baseplace-stuck-{os.getpid()}.txt")
+    try:
+        with open(path, "w") as fh:
+            faulthandler.dump_traceback(fh, all_threads=True)
+    except OSError as exc:
+        return f"not written ({exc.strerror or exc})"
+    return path
 
 
 def reported() -> None:
@@ -129,13 +161,13 @@ def _quiet_unraisable(default: Callable[[Any], object]) -> Callable[[Any], objec
 def handled(own_process: bool) -> Iterator[None]:
     """Install the handlers for the block (main thread only). ``own_process``: the block is the
     program's whole life, so a signal after it (while the interpreter exits) is ignored instead of
-    killing the process with its output already complete."""
+    killing the process with its output already complete, and the process ends at the latest
+    :data:`CLEANUP_GRACE_S` after a signal (:func:`_watch`)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     _received.clear()
     _reported.clear()
-    _signalled.clear()
     _finished.clear()
     if own_process:
         threading.Thread(target=_watch, name="baseplace-watchdog", daemon=True).start()
@@ -149,4 +181,4 @@ def handled(own_process: bool) -> Iterator[None]:
             signal.signal(s, signal.SIG_IGN if own_process else handler)
         sys.unraisablehook = previous_hook
         if not (own_process and _received):
-            _finished.set()  # after a signal, the watchdog guards the process's exit too
+            _finished.append(True)  # after a signal, the watchdog guards the process's exit too
