@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -91,10 +92,14 @@ def test_a_signal_at_a_random_moment_leaves_only_complete_files(tmp_path: Path, 
                 assert lines == [f"baseplace: error: {word}"], lines
             else:  # the watchdog ended it: a fault to find, shown among the measured figures
                 assert lines[0].startswith(f"baseplace: error: {word} ("), lines
+                left = [p for p in out.rglob("*") if p.name.endswith(".tmp")]
+                for path in left:  # a run cut short can leave a temporary file, as SIGKILL does
+                    shutil.rmtree(path) if path.is_dir() else path.unlink()
                 MEASURED.append(
-                    f"test_interrupt seed {seed}: {which.name} ended after {stop_s:.0f} s\n{stuck}"
+                    f"test_interrupt seed {seed}: {which.name} ended after {stop_s:.0f} s, "
+                    f"leaving {[p.name for p in left]}\n{stuck}"
                 )
-                continue  # a run cut short can leave a temporary file, as SIGKILL does
+                continue
         _check_complete(out)
     final = _start(task, out)
     _, err = _communicate(final, 600)
