@@ -11,8 +11,9 @@ ends. Pydantic building the task file's schema in compiled code panics; the plot
 imports turn an exception from their compiled code into a warning that 3-D axes are unavailable.
 
 The program's own process ends at the latest :data:`CLEANUP_GRACE_S` after the first signal,
-with the same line and status, even when the clean-up never finishes (:func:`_watch`): in CI, a
-run once stayed alive for more than 300 s after a SIGTERM, and the cause was not found.
+with the same status, even when the clean-up never finishes (:func:`_watch`; its line then names
+a file of every thread's stack): in CI, a run once stayed alive for more than 300 s after a
+SIGTERM, and where it hung was not found.
 """
 
 from __future__ import annotations
