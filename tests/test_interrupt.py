@@ -1,6 +1,7 @@
 """SIGINT and SIGTERM at seeded random moments of a run that writes into ``--out``: the run exits
 130 or 143 (or 0, when it finished first) with at most one line and no traceback, ``--out`` holds
-only complete files and no temporary one, and the next run resumes and finishes."""
+only complete files and no temporary one, and the next run resumes and finishes. A clean-up that
+does not end is cut short by the watchdog, with the signal's status and a file of the stacks."""
 
 from __future__ import annotations
 
@@ -163,7 +164,7 @@ def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(
     (line,) = err.splitlines()
     assert line.startswith(f"baseplace: error: {word} (the clean-up was still running 1 s later")
     stacks = _stuck_stacks(line)
-    assert stacks is not None and "in <module>" in stacks and "time.sleep" not in line
+    assert stacks is not None and 'File "<string>", line 12 in <module>' in stacks  # its sleep
 
 
 #: A command whose clean-up after a signal ends within the watchdog's grace.
