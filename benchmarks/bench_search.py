@@ -18,7 +18,7 @@ Tasks (choices ours, not the paper's):
   grid's centre and 0.05 m to 0.5 m high, over x, y in -0.4:0.02:0.4 (1,681 bases).
 - The shipped industrial examples (UR5e palletizing, UR10e machine tending, Puma 560 pick and
   place: x, y and yaw, with their cells), from their task files.
-- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 60 seeded random
+- 3-D, paper arm (about a million bases each): Example 1 (101^3 bases) and 72 seeded random
   tasks over x, y in -1:0.02:1, z in -0.5:0.01:0.5 (``--volume-tasks``), grouped by twelve in
   the order they were added: ``auto`` was tuned on Example 1 and c00-c03; c04-c11 were added
   to see how far that holds; c12-c23 were added and measured before the change they then led
@@ -26,14 +26,16 @@ Tasks (choices ours, not the paper's):
   to choose between two variants. c36-c47 were added next and measured before and after one
   change (DE stops in a valley it finds), which was made on a synthetic test and not tuned on
   them. c48-c59 were added after that and measured before anything was changed at 2,000
-  evaluations; they are the held-out set, until a change is chosen on them.
+  evaluations; ``auto``'s default budget in a volume was then chosen on all 61 tasks. c60-c71
+  were added last and measured as the code stood: they are the held-out set, until a change
+  is chosen on them.
 
 Every task also gets ``auto`` with no budget given (``dflt``: its default, 500 on a plane,
 10,000 in a volume), as ``solve`` runs it.
 
 Run ``python benchmarks/bench_search.py --jobs 2 --lookup`` (searches read the exhaustive cost map,
-so that the run measures the searches, not the dynamics; about an hour on 2 cores, half of it
-the exhaustive maps of the 61 volume tasks: about 30 minutes with those maps kept from an
+so that the run measures the searches, not the dynamics; over an hour on 2 cores, most of it
+the exhaustive maps of the 73 volume tasks: about 20 minutes with those maps kept from an
 earlier run), or ``--quick`` for a smoke run. ``--maps DIR`` keeps those maps in DIR and reads them
 back on the next run, for the same tasks (delete DIR after a change to the evaluator or a
 robot: the maps are then stale).
@@ -368,7 +370,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--random-tasks", type=int, default=None, help="2-D paper-arm ones (default 20)")
     parser.add_argument("--budgets", default=None, help="comma-separated (default 100,250,500,1000,2000)")
     parser.add_argument("--no-3d", action="store_true", help="leave out the million-base tasks")
-    parser.add_argument("--volume-tasks", type=int, default=60, help="random 3-D ones (default 60)")
+    parser.add_argument("--volume-tasks", type=int, default=72, help="random 3-D ones (default 72)")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (tasks in parallel)")
     parser.add_argument(
         "--lookup",
