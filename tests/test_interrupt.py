@@ -120,8 +120,9 @@ def _stuck_stacks(line: str) -> str | None:
     return stacks
 
 
-#: A command whose clean-up after a signal never ends (the watchdog's grace made short).
-STUCK_CLEANUP = """
+#: A command in its own process (the watchdog's grace, argv[1], made short) that waits for a
+#: signal; a clean-up follows it.
+WAITING_COMMAND = """
 import sys, time
 from baseplace.cli import signals
 signals.CLEANUP_GRACE_S = float(sys.argv[1])
@@ -129,13 +130,37 @@ with signals.handled(own_process=True):
     try:
         print("ready", flush=True)
         time.sleep(60)
+"""
+
+#: A clean-up that never ends; line 12 of the script is its sleep.
+STUCK_CLEANUP = """\
     finally:
-        while True:  # a clean-up stuck for good; the watchdog ends the process
+        while True:
             try:
                 time.sleep(60)
             except KeyboardInterrupt:
                 pass
 """
+
+#: A clean-up that ends within the grace; then the command ends with its own status.
+QUICK_CLEANUP = """\
+    except KeyboardInterrupt:
+        time.sleep(float(sys.argv[1]) / 4)
+        print("cleaned", flush=True)
+sys.exit(7)
+"""
+
+
+def _start_waiting(clean_up: str, grace_s: float) -> subprocess.Popen[str]:
+    """:data:`WAITING_COMMAND` with ``clean_up``, started and ready for the signal."""
+    proc = subprocess.Popen(
+        [sys.executable, "-c", WAITING_COMMAND + clean_up, str(grace_s)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    return proc
 
 
 @pytest.mark.parametrize("repeats", [1, 3])
@@ -145,13 +170,7 @@ def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(
 ) -> None:
     """Also when the signal comes again while the clean-up runs (Ctrl-C pressed three times)."""
     grace_s = 1.0
-    proc = subprocess.Popen(
-        [sys.executable, "-c", STUCK_CLEANUP, str(grace_s)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    proc = _start_waiting(STUCK_CLEANUP, grace_s)
     proc.send_signal(which)
     sent = time.perf_counter()
     for _ in range(repeats - 1):
@@ -164,30 +183,11 @@ def test_a_clean_up_that_never_ends_is_cut_short_with_the_signals_line(
     (line,) = err.splitlines()
     assert line.startswith(f"baseplace: error: {word} (the clean-up was still running 1 s later")
     stacks = _stuck_stacks(line)
-    assert stacks is not None and 'File "<string>", line 12 in <module>' in stacks  # its sleep
-
-
-#: A command whose clean-up after a signal ends within the watchdog's grace.
-QUICK_CLEANUP = """
-import sys, time
-from baseplace.cli import signals
-signals.CLEANUP_GRACE_S = float(sys.argv[1])
-with signals.handled(own_process=True):
-    try:
-        print("ready", flush=True)
-        time.sleep(60)
-    except KeyboardInterrupt:
-        time.sleep(float(sys.argv[1]) / 4)
-        print("cleaned", flush=True)
-sys.exit(7)
-"""
+    assert stacks is not None and 'File "<string>", line 12 in <module>' in stacks
 
 
 def test_a_clean_up_within_the_grace_ends_as_the_command_says() -> None:
-    proc = subprocess.Popen(
-        [sys.executable, "-c", QUICK_CLEANUP, "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
-    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    proc = _start_waiting(QUICK_CLEANUP, 2.0)
     proc.send_signal(signal.SIGTERM)
     out, err = _communicate(proc, 60)
     assert (proc.returncode, out, err) == (7, "cleaned\n", "")
