@@ -86,18 +86,13 @@ def _watch() -> None:
     stop = Interrupted(_received[0])
     stacks = _write_stacks()
     if not _reported:
-        line = f"baseplace: error: {stop.word} ({stuck_words(stacks)})"
-        os.write(2, (line + "\n").encode())
+        why = f"the clean-up was still running {CLEANUP_GRACE_S:g} s later; {STACKS_AT}{stacks}"
+        os.write(2, f"baseplace: error: {stop.word} ({why})\n".encode())
     os._exit(stop.status)
 
 
 #: In the line of a command cut short by the watchdog, what comes before the stacks' file.
 STACKS_AT = "its threads' stacks: "
-
-
-def stuck_words(stacks: str) -> str:
-    """What the line of a command cut short by the watchdog adds after its word."""
-    return f"the clean-up was still running {CLEANUP_GRACE_S:g} s later; {STACKS_AT}{stacks}"
 
 
 def _write_stacks() -> str:
