@@ -53,7 +53,6 @@ CLEANUP_GRACE_S = 30.0
 
 _received: list[int] = []  # the signals received while the handlers are installed
 _deferring: list[bool] = []  # non-empty inside deferred(): a signal is remembered, not raised
-_finished: list[bool] = []  # non-empty once the handlers are removed: the watchdog stops
 _reported: list[bool] = []  # non-empty once the command's last line is written
 _WATCH_EVERY_S = 0.25  # how often the watchdog looks
 
@@ -78,11 +77,9 @@ def _watch() -> None:
     """
     while not _received:
         time.sleep(_WATCH_EVERY_S)
-    deadline = time.monotonic() + CLEANUP_GRACE_S
-    while time.monotonic() < deadline:
-        if _finished:
-            return
-        time.sleep(_WATCH_EVERY_S)
+    # nothing stops the count: after a signal the command ends with os._exit (cli._end_now),
+    # so a process still here at the deadline is stuck
+    time.sleep(CLEANUP_GRACE_S)
     stop = Interrupted(_received[0])
     stacks = _write_stacks()
     if not _reported:
@@ -164,7 +161,6 @@ def handled(own_process: bool) -> Iterator[None]:
         return
     _received.clear()
     _reported.clear()
-    _finished.clear()
     if own_process:
         threading.Thread(target=_watch, name="baseplace-watchdog", daemon=True).start()
     previous = {s: signal.signal(s, _handle) for s in EXIT_STATUS}
@@ -176,5 +172,3 @@ def handled(own_process: bool) -> Iterator[None]:
         for s, handler in previous.items():
             signal.signal(s, signal.SIG_IGN if own_process else handler)
         sys.unraisablehook = previous_hook
-        if not (own_process and _received):
-            _finished.append(True)  # after a signal, the watchdog guards the process's exit too
