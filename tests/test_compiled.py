@@ -20,13 +20,13 @@ import pytest
 
 import baseplace as bp
 from baseplace import evaluate
-from baseplace.kernels import compiled, dynamics, ik_levenberg, ik_spherical, ik_ur, move, quadrature
+from baseplace.kernels import compiled, cycle, dynamics, ik_levenberg, ik_spherical, ik_ur, quadrature
 from baseplace.model.ik_numeric import NumericIK
 
 PAIRS = [
     (dynamics._rnea_serial, dynamics._rnea_parallel),
     (quadrature._move_criteria_serial, quadrature._move_criteria_parallel),
-    (move._fused_serial, move._fused_parallel),
+    (cycle._cycle_serial, cycle._cycle_parallel),
     (ik_levenberg._refine_serial, ik_levenberg._refine_parallel),
     (ik_ur._ur_ik_serial, ik_ur._ur_ik_parallel),
     (ik_spherical._puma_ik_serial, ik_spherical._puma_ik_parallel),

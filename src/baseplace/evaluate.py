@@ -3,7 +3,9 @@
 A base placement is ``(x, y, z)`` [m], optionally with a yaw about the vertical axis [rad]. The base
 frame's z stays the world's z, so gravity is the same for every placement and only the task points
 move in the robot's frame. There is no Python loop over bases: each chunk of bases goes through
-inverse kinematics, trajectory sampling, inverse dynamics and the criteria as whole arrays.
+the compiled inverse kinematics, then one compiled call for the whole cycle (every move's joint
+path, inverse dynamics and criteria, the rated limits and the configuration choice), with the
+cell's check of the cycle before the choice when there is a cell.
 """
 
 from __future__ import annotations
@@ -17,27 +19,27 @@ from numpy.typing import ArrayLike, NDArray
 
 from .cell_check import CellCheck
 from .evaluation import Evaluation
-from .kernels.chain import Chain, FloatArray
-from .kernels.choice import choose_configurations, most_basic_failures, rated_limit_reasons
+from .kernels.chain import FloatArray
+from .kernels.choice import choose_configurations, most_basic_failures
 from .kernels.compiled import map_on_threads
-from .kernels.costs import energy_and_index, pacs_t_cost
-from .kernels.criteria import over_the_move, piece_times
-from .kernels.move import PathSamples, move_criteria_of_paths, path_samples
+from .kernels.criteria import piece_times
+from .kernels.cycle import CycleArrays, cycle_arrays, cycle_criteria
 from .kernels.quadrature import ChebyshevRule, chebyshev_rule
 from .kernels.reasons import Reason
-from .kernels.short_axes import all_along, largest
+from .kernels.scores import Scoring, scoring
 from .kernels.spatial import in_base_frames, wrap_angle
 from .kernels.symmetry import turns_about_base_vertical, yaw_sources
-from .kernels.trajectories import QUADRATURE_NODES, breakpoints, peak_rate_factor
+from .kernels.trajectories import QUADRATURE_NODES, breakpoints, path_samples, peak_rate_factor
 from .kernels.turns import first_joint_outside
 from .model.ik import carry_turns
 from .model.robot import RobotModel
 from .model.task import Criterion, Task
 
-#: Trajectory samples of one move (bases x configurations x quadrature nodes) the evaluator holds
-#: at once (it takes a chunk's moves one after another); with the arrays of a 6-joint arm about
-#: 100 MB, for each thread that has a chunk in hand. This is 2,048 bases of the paper's arm (4
-#: configurations, 33 nodes of a cubic).
+#: The size of a chunk of bases, in samples of one move (bases x configurations x quadrature
+#: nodes): 2,048 bases of the paper's arm (4 configurations, 33 nodes of a cubic). A chunk is what
+#: one thread takes at a time and what the yaw symmetry shares dynamics within; the compiled cycle
+#: kernel holds no trajectory of it, only each element's own samples, so its arrays are the joint
+#: ends and the moves' works, (N, k, 2M, n) and (N, M, k, n).
 CHUNK_SAMPLES = 270_336
 
 
@@ -167,15 +169,39 @@ class _Setup:
         return bool(self.robot.unlimited.any())
 
     @cached_property
-    def pieces_by_duration(self) -> dict[float, tuple[PathSamples, FloatArray]]:
-        """Per move duration [s], its profile sampled on each piece and the pieces' durations
-        (P,) [s]."""
-        out: dict[float, tuple[PathSamples, FloatArray]] = {}
-        profile = self.task.profile
-        for duration_s, _ in self.move_groups:
+    def cycle(self) -> CycleArrays:
+        """Each move's duration, path samples and payload, as the cycle kernel takes them."""
+        task = self.task
+        profile = task.profile
+        durations = sorted({m.duration_s for m in task.moves})
+        paths = []
+        for duration_s in durations:
             cuts = breakpoints(profile) * duration_s
-            out[duration_s] = (path_samples(profile, duration_s, piece_times(cuts, self.rule)), np.diff(cuts))
-        return out
+            samples = path_samples(profile, duration_s, piece_times(cuts, self.rule))
+            paths.append((samples.s, samples.rate, samples.acceleration, np.diff(cuts)))
+        payloads = [task.payload_kg if m.payload_kg is None else m.payload_kg for m in task.moves]
+        distinct = sorted(set(payloads))
+        return cycle_arrays(
+            self.durations_s,
+            paths,
+            [durations.index(m.duration_s) for m in task.moves],
+            [self.robot.with_payload(p).chain for p in distinct],
+            [distinct.index(p) for p in payloads],
+            peak_rate_factor(profile),
+        )
+
+    @cached_property
+    def scoring(self) -> Scoring:
+        """How the cycle kernel scores a configuration: this criterion on this robot."""
+        robot, criterion = self.robot, self.criterion
+        return scoring(
+            self.energy_joints,
+            self.critic_joint,
+            criterion.kind,
+            criterion.gamma,
+            robot.velocity_limits,
+            robot.torque_limits,
+        )
 
     @cached_property
     def cell_check(self) -> CellCheck | None:
@@ -190,23 +216,6 @@ class _Setup:
     @cached_property
     def yaw_symmetric(self) -> bool:
         return turns_about_base_vertical(self.robot.chain)
-
-    @cached_property
-    def move_chains(self) -> tuple[Chain, ...]:
-        """The robot's chain with each move's payload."""
-        task = self.task
-        payloads = [task.payload_kg if m.payload_kg is None else m.payload_kg for m in task.moves]
-        chains = {p: self.robot.with_payload(p).chain for p in set(payloads)}
-        return tuple(chains[p] for p in payloads)
-
-    @cached_property
-    def move_groups(self) -> dict[tuple[float, float], list[int]]:
-        """Moves by (duration [s], payload [kg]): those whose dynamics share a kernel call."""
-        groups: dict[tuple[float, float], list[int]] = {}
-        for m, move in enumerate(self.task.moves):
-            payload = self.task.payload_kg if move.payload_kg is None else move.payload_kg
-            groups.setdefault((move.duration_s, payload), []).append(m)
-        return groups
 
     @cached_property
     def closed_cycle(self) -> bool:
@@ -244,22 +253,19 @@ class _Setup:
     def chunk(self, bases: FloatArray, cost_only: bool = False) -> dict[str, np.ndarray]:
         """Every :class:`Evaluation` array for one chunk of bases (N, d), or (``cost_only``, what
         a search asks for) the cost alone: the same costs, without assembling the rest."""
-        robot, task = self.robot, self.task
+        robot = self.robot
         n_bases = len(bases)
-        q_ends, reason, range_joint = self._ik(bases)  # (N, 2M, k, n), (N, k), (N, k)
+        ends, reason, range_joint = self._ik(bases)  # (N, k, 2M, n), (N, k), (N, k)
         check = self.cell_check
         pedestal = np.full(n_bases, -1) if check is None else check.pedestal(bases)
         on_zone = pedestal >= 0
-        q_ends[on_zone] = np.nan  # no dynamics for a base that cannot stand there
+        ends[on_zone] = np.nan  # no dynamics for a base that cannot stand there
         reason = np.where(on_zone[:, None], _FOOTPRINT, reason)
-        q_start, q_goal = q_ends[:, 0::2], q_ends[:, 1::2]  # (N, M, k, n)
-        delta = q_goal - q_start
+        q_start = ends[:, :, 0::2]  # (N, k, M, n) views
+        delta = ends[:, :, 1::2] - q_start
         if self.any_unlimited:
             delta = np.where(robot.unlimited, wrap_angle(delta), delta)  # unlimited joints: short way
-        q_goal = q_start + delta
-
-        rate_factor = peak_rate_factor(task.profile)
-        peak_rate = largest(np.abs(delta) * rate_factor / self.durations_s[None, :, None, None], axis=1)
+            ends[:, :, 1::2] = q_start + delta
 
         # the dynamics of a base that differs from an earlier one of the chunk by its yaw alone
         # are that one's (exact symmetry): computed once, shared
@@ -267,33 +273,32 @@ class _Setup:
             source = yaw_sources(bases, q_start, delta, robot.revolute)
         else:
             source = np.arange(n_bases)
-        computed = np.flatnonzero(source == np.arange(n_bases))
-        criteria = self._move_criteria(q_start[computed], q_goal[computed])
-        at = np.searchsorted(computed, source)
-        move_work, joint_energy, absolute, peak = (c[at] for c in criteria)
-        ej = list(self.energy_joints)
-        energy, index_ed = energy_and_index(joint_energy[..., ej])
-        critic_torque = peak[..., self.critic_joint]
-        pacs_t = pacs_t_cost(energy, critic_torque, self.criterion.gamma)
-        cost = self.criterion.cost(index_ed, energy, critic_torque)
-
-        # rated limits, in checking order, after reach and position ranges
-        speed_ratio = peak_rate / robot.velocity_limits
-        torque_ratio = peak / robot.torque_limits
-        speed_excess, torque_excess = largest(speed_ratio), largest(torque_ratio)  # (N, k)
         reason = np.ascontiguousarray(reason, dtype=np.int64)  # changed in place from here
-        masked = np.empty(reason.shape)
-        speed_excess, torque_excess, cost, index_ed, pacs_t = _floats(
-            speed_excess, torque_excess, cost, index_ed, pacs_t
+        checks_cycle = check is not None and check.checks_cycle
+        absolute_energy = self.criterion.energy == "absolute"
+        # dynamics, criteria, rated limits and, unless the cell's check of the cycle comes first,
+        # the configuration each base keeps
+        choose = not checks_cycle
+        cycle = cycle_criteria(
+            ends, self.cycle, self.rule.arrays, absolute_energy, source, self.scoring, reason, choose
         )
-        rated_limit_reasons(reason, speed_excess, torque_excess, cost, index_ed, pacs_t, masked)
+        q_start, delta = np.swapaxes(q_start, 1, 2), np.swapaxes(delta, 1, 2)  # (N, M, k, n)
+        masked = np.ascontiguousarray(cycle.figure("masked_cost"))
+        speed_excess, torque_excess = cycle.figure("speed_excess"), cycle.figure("torque_excess")
         contacts = self._check_cycles(bases, q_start, delta, reason, masked, cost_only)
-        choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
+        if checks_cycle:  # the cheapest configuration free of contact
+            choice, any_ok = _choose_configuration(masked, reason, speed_excess, torque_excess)
+        else:
+            choice, any_ok = cycle.choice, cycle.any_feasible
         rows = np.arange(n_bases)
         if cost_only:
             return {"cost": np.where(any_ok, masked[rows, choice], np.inf)}
         contacts["contact_with"] = np.where(on_zone[:, None], pedestal[:, None], contacts["contact_with"])
 
+        move_work, joint_energy = cycle.move_work_j, cycle.joint_energy_j
+        absolute, peak, peak_rate = cycle.absolute_work_j, cycle.peak_torque_nm, cycle.peak_rate
+        speed_ratio = peak_rate / robot.velocity_limits
+        torque_ratio = peak / robot.torque_limits
         base_reason = reason[rows, choice]
         limit_ratio = np.where(
             (base_reason == _VELOCITY_LIMIT)[:, None],
@@ -320,15 +325,15 @@ class _Setup:
             "configuration": np.where(any_ok, choice, -1).astype(np.int64),
             "move_work_j": nan_where_bad(move_work[rows, :, choice]),
             "joint_energy_j": nan_where_bad(joint_energy[rows, choice]),
-            "energy_j": nan_where_bad(energy[rows, choice]),
-            "index_ed": nan_where_bad(index_ed[rows, choice]),
-            "absolute_work_j": nan_where_bad(absolute[rows, choice][:, ej].sum(-1)),
+            "energy_j": nan_where_bad(cycle.figure("energy_j")[rows, choice]),
+            "index_ed": nan_where_bad(cycle.figure("index_ed")[rows, choice]),
+            "absolute_work_j": nan_where_bad(absolute[rows, choice][:, list(self.energy_joints)].sum(-1)),
             "peak_torque_nm": nan_where_bad(peak[rows, choice]),
             "peak_rate": nan_where_bad(peak_rate[rows, choice]),
-            "critic_torque_nm": nan_where_bad(critic_torque[rows, choice]),
-            "pacs_t": nan_where_bad(pacs_t[rows, choice]),
+            "critic_torque_nm": nan_where_bad(cycle.figure("critic_torque_nm")[rows, choice]),
+            "pacs_t": nan_where_bad(cycle.figure("pacs_t")[rows, choice]),
             "q_start": nan_where_bad(q_start[rows, :, choice]),
-            "q_goal": nan_where_bad(q_goal[rows, :, choice]),
+            "q_goal": nan_where_bad(q_start[rows, :, choice] + delta[rows, :, choice]),
             **{name: values[rows, choice] for name, values in contacts.items()},
         }
         return out
@@ -381,50 +386,8 @@ class _Setup:
             pending[todo[~found.hit]] = False
         return out
 
-    def _move_criteria(
-        self, q_start: FloatArray, q_goal: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Per-move signed work (N, M, k, n), and over the cycle the per-joint energy, absolute
-        work and peak torque (N, k, n), from the joint ends of every move (N, M, k, n); NaN for a
-        configuration with no IK solution at some point, whose dynamics are skipped.
-
-        Moves of equal duration and payload go through the kernel together, as extra bases: a
-        cycle of thousands of moves then costs a few kernel calls, not one per move."""
-        ends_known = all_along(np.isfinite(q_start), 3) & all_along(np.isfinite(q_goal), 3)  # (N, M, k)
-        solved = all_along(ends_known, 1)  # (N, k)
-        if not solved.all():
-            # a configuration without a point of the cycle gets no dynamics at any move: NaN ends,
-            # which the kernel skips (in place of gathering the solved ones and scattering back)
-            missing = ~solved[:, None, :, None]
-            q_start, q_goal = np.where(missing, np.nan, q_start), np.where(missing, np.nan, q_goal)
-        rule = self.rule
-        n_bases, n_moves, k, n = q_start.shape
-        signed = np.empty((n_bases, n_moves, k, n))
-        absolute = np.empty((n_bases, n_moves, k, n))
-        peak = np.empty((n_bases, n_moves, k, n))
-        for (duration_s, _), moves in self.move_groups.items():
-            path, piece_durations_s = self.pieces_by_duration[duration_s]
-            g = len(moves)
-            pieces = move_criteria_of_paths(
-                self.move_chains[moves[0]],
-                q_start[:, moves].reshape(n_bases * g, k, n),
-                q_goal[:, moves].reshape(n_bases * g, k, n),
-                path,
-                rule,
-            )  # (N g, k, P, n) each
-            crit = over_the_move(*pieces, piece_durations_s)
-            signed[:, moves] = crit.signed_work_j.reshape(n_bases, g, k, n)
-            absolute[:, moves] = crit.absolute_work_j.reshape(n_bases, g, k, n)
-            peak[:, moves] = crit.peak_torque_nm.reshape(n_bases, g, k, n)
-        cycle_absolute = absolute.sum(axis=1)
-        if self.criterion.energy == "absolute":
-            joint_energy = cycle_absolute
-        else:
-            joint_energy = np.abs(signed).sum(axis=1)
-        return signed, joint_energy, cycle_absolute, largest(peak, axis=1)
-
     def _ik(self, bases: FloatArray) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int64]]:
-        """Joint positions at every move's start and goal per configuration (N, 2M, k, n), a reason
+        """Joint positions at every move's start and goal per configuration (N, k, 2M, n), a reason
         per configuration that covers the whole cycle (one configuration for all its points), and
         the first joint out of its range per configuration (-1 if none), both (N, k)."""
         robot, task = self.robot, self.task
@@ -447,17 +410,16 @@ class _Setup:
         if self.closed_cycle:
             limited = robot.revolute & np.all(np.isfinite(robot.position_limits), axis=-1)
             paths[:, :, -1] = np.where(limited, paths[:, :, 0], paths[:, :, -1])
-        q = np.swapaxes(paths, 1, 2)  # (N, 2M, k, n), a view of the paths (N, k, 2M, n)
         # a configuration fails at its most basic failure over the cycle's points: a point out of
         # reach is reported as such even if another point only breaks a joint's range
         reason = np.empty((reasons.shape[0], reasons.shape[2]), dtype=np.int64)
         most_basic_failures(np.ascontiguousarray(reasons, dtype=np.int64), reason)
         # the joint that leaves its range, for the position-limit reason (-1 otherwise)
-        n_bases, n_points, k, n = q.shape
+        n_bases, k, n_points, n = paths.shape
         range_joint = np.empty(n_bases * k, dtype=np.int64)
         flat = paths.reshape(n_bases * k, n_points, n)
         first_joint_outside(flat, robot.position_limits[:, 0], robot.position_limits[:, 1], range_joint)
-        return q, reason, range_joint.reshape(n_bases, k)
+        return paths, reason, range_joint.reshape(n_bases, k)
 
 
 def _floats(*arrays: np.ndarray) -> tuple[FloatArray, ...]:

@@ -38,6 +38,24 @@ def most_basic_failures(point_reasons: NDArray[np.int64], out: NDArray[np.int64]
 
 
 @numba.njit(cache=True, nogil=True)
+def rated_limit_reason(
+    code: int, speed_excess: float, torque_excess: float, cost: float, index_ed: float, pacs_t: float
+) -> int:
+    """One configuration's reason after the checks that follow reach and position ranges, in
+    their order: one still feasible whose largest speed or torque ratio exceeds 1 gets that
+    limit's reason, then one with any criterion not finite (every criterion, not only the one
+    searched: feasibility must not depend on it) gets ``NOT_FINITE``."""
+    if code == _FEASIBLE and speed_excess > 1.0:
+        code = _VELOCITY_LIMIT
+    if code == _FEASIBLE and torque_excess > 1.0:
+        code = _TORQUE_LIMIT
+    finite = math.isfinite(cost) and math.isfinite(index_ed) and math.isfinite(pacs_t)
+    if code == _FEASIBLE and not finite:
+        code = _NOT_FINITE
+    return code
+
+
+@numba.njit(cache=True, nogil=True)
 def rated_limit_reasons(
     reason: NDArray[np.int64],
     speed_excess: FloatArray,
@@ -47,23 +65,19 @@ def rated_limit_reasons(
     pacs_t: FloatArray,
     masked_cost: FloatArray,
 ) -> None:
-    """The checks after reach and position ranges, in their order, in place on ``reason`` (N, k):
-    a configuration still feasible whose largest speed or torque ratio exceeds 1 gets that
-    limit's reason, then one with any criterion not finite (every criterion, not only the one
-    searched: feasibility must not depend on it) gets ``NOT_FINITE``. ``masked_cost`` (N, k)
-    receives the cost where the configuration stays feasible, ``inf`` elsewhere."""
+    """:func:`rated_limit_reason` in place on every configuration's ``reason`` (N, k);
+    ``masked_cost`` (N, k) receives the cost where the configuration stays feasible, ``inf``
+    elsewhere."""
     for b in range(reason.shape[0]):
         for c in range(reason.shape[1]):
-            code = reason[b, c]
-            if code == _FEASIBLE and speed_excess[b, c] > 1.0:
-                code = _VELOCITY_LIMIT
-            if code == _FEASIBLE and torque_excess[b, c] > 1.0:
-                code = _TORQUE_LIMIT
-            finite = (
-                math.isfinite(cost[b, c]) and math.isfinite(index_ed[b, c]) and math.isfinite(pacs_t[b, c])
+            code = rated_limit_reason(
+                reason[b, c],
+                speed_excess[b, c],
+                torque_excess[b, c],
+                cost[b, c],
+                index_ed[b, c],
+                pacs_t[b, c],
             )
-            if code == _FEASIBLE and not finite:
-                code = _NOT_FINITE
             reason[b, c] = code
             masked_cost[b, c] = cost[b, c] if code == _FEASIBLE else math.inf
 
@@ -108,6 +122,22 @@ def _closest_to_feasible(
 
 
 @numba.njit(cache=True, nogil=True)
+def choose_configuration(
+    masked_cost: FloatArray,
+    reason: NDArray[np.int64],
+    speed_excess: FloatArray,
+    torque_excess: FloatArray,
+    key: FloatArray,
+) -> tuple[int, bool]:
+    """:func:`choose_configurations` of one base, from its configurations' rows (k,); ``key``
+    (k,) is workspace. Returns the configuration kept and whether any is feasible."""
+    for c in range(masked_cost.shape[0]):
+        if reason[c] == _FEASIBLE:
+            return _first_smallest(masked_cost), True
+    return _closest_to_feasible(reason, speed_excess, torque_excess, key), False
+
+
+@numba.njit(cache=True, nogil=True)
 def choose_configurations(
     masked_cost: FloatArray,
     reason: NDArray[np.int64],
@@ -125,12 +155,6 @@ def choose_configurations(
     """
     key = np.empty(masked_cost.shape[1])
     for b in range(masked_cost.shape[0]):
-        feasible = False
-        for c in range(masked_cost.shape[1]):
-            if reason[b, c] == _FEASIBLE:
-                feasible = True
-        any_feasible[b] = feasible
-        if feasible:
-            choice[b] = _first_smallest(masked_cost[b])
-        else:
-            choice[b] = _closest_to_feasible(reason[b], speed_excess[b], torque_excess[b], key)
+        choice[b], any_feasible[b] = choose_configuration(
+            masked_cost[b], reason[b], speed_excess[b], torque_excess[b], key
+        )

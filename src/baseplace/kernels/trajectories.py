@@ -7,6 +7,8 @@ the corrected Eq. (4): ``c0 = q0, c1 = 0, c2 = 3 (q1 - q0) / T^2, c3 = -2 (q1 - 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numba
 import numpy as np
 from numpy.typing import ArrayLike
@@ -77,6 +79,32 @@ def normalised_path(
         dds = np.where(rising, accel, np.where(falling, -accel, 0.0))
         return s, ds, dds
     raise ValueError(f"unknown trajectory profile {profile!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class PathSamples:
+    """A move's normalised path ``s`` and its first and second time derivatives [1/s, 1/s^2] at
+    the quadrature nodes of every piece, (T,) each with T = P K samples in piece order: what
+    every call for the same move duration shares (a search makes one call per step)."""
+
+    s: FloatArray
+    rate: FloatArray
+    acceleration: FloatArray
+    n_pieces: int
+
+
+def path_samples(profile: str, duration_s: float, piece_nodes: FloatArray) -> PathSamples:
+    """:class:`PathSamples` of a move of ``profile`` lasting ``duration_s`` [s], sampled at
+    ``piece_nodes`` (P, K) [s], the Chebyshev–Lobatto nodes of each smooth piece."""
+    n_pieces, n_nodes = piece_nodes.shape
+    piece = np.repeat(np.arange(n_pieces), n_nodes)
+    s, ds, dds = normalised_path(profile, piece_nodes.ravel() / duration_s, piece)
+    return PathSamples(
+        s=np.ascontiguousarray(s, dtype=float),
+        rate=np.ascontiguousarray(ds / duration_s, dtype=float),
+        acceleration=np.ascontiguousarray(dds / duration_s**2, dtype=float),
+        n_pieces=n_pieces,
+    )
 
 
 def sample_trajectory(

@@ -8,11 +8,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..kernels import bounds
-from ..kernels.costs import pacs_t_cost
+from ..kernels.costs import COST_FIGURE, PACS_T_FIGURE, pacs_t_cost
 from .cell import Cell
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
-CRITERIA = ("index-ed", "energy", "pacs-t", "absolute-work", "peak-torque")
+CRITERIA = tuple(COST_FIGURE)  # "index-ed", "energy", "pacs-t", "absolute-work", "peak-torque"
 ENERGY_MODES = ("signed", "absolute")
 
 
@@ -196,11 +196,8 @@ class Criterion:
         cost : ndarray, shape (...)
             Index-ed, E_t, the PACS-T cost or the critic torque; NaN where an input is NaN.
         """
-        if self.kind == "index-ed":
-            return np.asarray(index_ed, dtype=float)
-        if self.kind in ("energy", "absolute-work"):
-            return np.asarray(energy_j, dtype=float)
-        if self.kind == "peak-torque":
-            return np.asarray(critic_torque_nm, dtype=float)
+        figure = COST_FIGURE[self.kind]
+        if figure != PACS_T_FIGURE:
+            return np.asarray((index_ed, energy_j, critic_torque_nm)[figure], dtype=float)
         with np.errstate(invalid="ignore", over="ignore"):
             return pacs_t_cost(energy_j, critic_torque_nm, self.gamma)
