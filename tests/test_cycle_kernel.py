@@ -255,3 +255,24 @@ def test_the_kernel_scores_as_the_numpy_rules_do(seed: int, kind: str, gamma: fl
     np.testing.assert_array_equal(choice, expected["choice"])
     np.testing.assert_array_equal(any_ok, expected["any_ok"])
     assert (got_reason != Reason.FEASIBLE).any()  # the rules did something to check
+
+
+def test_a_cost_only_call_keeps_no_move_and_scores_the_same() -> None:
+    robot = bp.load_robot("puma560")
+    ends = _random_ends(robot, 30, 8, seed=2)
+    ends[3, 2, 0] = np.nan
+    arrays, rule = _cycle_of(robot, "quintic")
+    runs = []
+    for keep_moves in (True, False):
+        reason = np.zeros(ends.shape[:2], dtype=np.int64)
+        source = np.arange(len(ends))
+        runs.append(
+            cycle.cycle_criteria(
+                ends, arrays, rule.arrays, False, source, _scoring(robot, "energy"), reason, True, keep_moves
+            )
+        )
+    kept, costs_only = runs
+    assert kept.move_work_j.shape == (30, 3, 8, robot.n_joints)
+    assert costs_only.move_work_j.shape == (0, 3, 8, robot.n_joints)
+    for field in ("joint_energy_j", "absolute_work_j", "peak_torque_nm", "peak_rate", "figures", "choice"):
+        np.testing.assert_array_equal(getattr(kept, field), getattr(costs_only, field), err_msg=field)

@@ -279,8 +279,17 @@ class _Setup:
         # dynamics, criteria, rated limits and, unless the cell's check of the cycle comes first,
         # the configuration each base keeps
         choose = not checks_cycle
+        keep_moves = not cost_only  # a search's step holds nothing the size of the cycle
         cycle = cycle_criteria(
-            ends, self.cycle, self.rule.arrays, absolute_energy, source, self.scoring, reason, choose
+            ends,
+            self.cycle,
+            self.rule.arrays,
+            absolute_energy,
+            source,
+            self.scoring,
+            reason,
+            choose,
+            keep_moves,
         )
         q_start, delta = np.swapaxes(q_start, 1, 2), np.swapaxes(delta, 1, 2)  # (N, M, k, n)
         masked = np.ascontiguousarray(cycle.figure("masked_cost"))

@@ -71,22 +71,6 @@ def _sample_move(
             q[t, j], qd[t, j], qdd[t, j] = along_path(start[j], delta, s[t], ds[t], dds[t])
 
 
-@numba.njit(cache=True, nogil=True)
-def _joint_energy(
-    move_work: FloatArray, cycle_absolute: FloatArray, absolute_energy: bool, out: FloatArray
-) -> None:
-    """Per joint the cycle's energy into ``out`` (n,): the sum of the moves' |signed work| (M, n),
-    or the absolute work (n,)."""
-    for j in range(out.shape[0]):
-        if absolute_energy:
-            out[j] = cycle_absolute[j]
-        else:
-            total = abs(move_work[0, j])
-            for m in range(1, move_work.shape[0]):
-                total += abs(move_work[m, j])
-            out[j] = total
-
-
 def _cycle(
     ends: FloatArray,
     source: NDArray[np.int64],
@@ -113,6 +97,7 @@ def _cycle(
     block_size: int,
     scoring: Scoring,
     choose: bool,
+    keep_moves: bool,
     reason: NDArray[np.int64],
     move_work: FloatArray,
     joint_energy: FloatArray,
@@ -140,6 +125,7 @@ def _cycle(
         piece_signed = np.empty((n_pieces, n))
         piece_absolute = np.empty((n_pieces, n))
         piece_peak = np.empty((n_pieces, n))
+        work = np.empty(n)
         dynamics = rnea_workspace(mass.shape[1])
         criteria = criteria_workspace(rule)
         for element in range(block * block_size, min((block + 1) * block_size, n_elements)):
@@ -149,7 +135,8 @@ def _cycle(
                 continue  # shared, copied below
             if not _all_finite(ends[b, c]):
                 # no IK solution at some point of the cycle: no dynamics at any move
-                move_work[b, :, c] = np.nan
+                if keep_moves:
+                    move_work[b, :, c] = np.nan
                 joint_energy[b, c] = np.nan
                 absolute[b, c] = np.nan
                 peak[b, c] = np.nan
@@ -194,14 +181,19 @@ def _cycle(
                     piece_absolute,
                     piece_peak,
                     half_piece_s[path],
-                    move_work[b, m, c],
+                    work,
+                    joint_energy[b, c],
                     absolute[b, c],
                     peak[b, c],
                 )
-            _joint_energy(move_work[b, :, c], absolute[b, c], absolute_energy, joint_energy[b, c])
+                if keep_moves:
+                    move_work[b, m, c] = work
+            if absolute_energy:
+                joint_energy[b, c] = absolute[b, c]
     for b in range(n_bases):
         if source[b] != b:
-            move_work[b] = move_work[source[b]]
+            if keep_moves:
+                move_work[b] = move_work[source[b]]
             joint_energy[b] = joint_energy[source[b]]
             absolute[b] = absolute[source[b]]
             peak[b] = peak[source[b]]
@@ -216,12 +208,14 @@ def _add_move(
     piece_peak: FloatArray,
     half_piece_s: FloatArray,
     move_work: FloatArray,
+    cycle_signed_energy: FloatArray,
     cycle_absolute: FloatArray,
     cycle_peak: FloatArray,
 ) -> None:
-    """Move m's signed work per joint into ``move_work`` (n,), its absolute work added to the
-    cycle's and its peak torque folded into the cycle's (n,), from its pieces' figures (P, n) over
-    [-1, 1] (a piece's time is ``half_piece_s`` (P,) times its [-1, 1] coordinate)."""
+    """Move m's signed work per joint into ``move_work`` (n,), its magnitude and the move's absolute
+    work added to the cycle's, and its peak torque folded into the cycle's (n,), from its pieces'
+    figures (P, n) over [-1, 1] (a piece's time is ``half_piece_s`` (P,) times its [-1, 1]
+    coordinate); the cycle's sums start at move 0."""
     for j in range(piece_signed.shape[1]):
         signed = piece_signed[0, j] * half_piece_s[0]
         work = piece_absolute[0, j] * half_piece_s[0]
@@ -231,8 +225,12 @@ def _add_move(
             work += piece_absolute[p, j] * half_piece_s[p]
             top = larger(top, piece_peak[p, j])
         move_work[j] = signed
-        cycle_absolute[j] = work if m == 0 else cycle_absolute[j] + work
-        cycle_peak[j] = top if m == 0 else larger(cycle_peak[j], top)
+        if m == 0:
+            cycle_signed_energy[j], cycle_absolute[j], cycle_peak[j] = abs(signed), work, top
+        else:
+            cycle_signed_energy[j] += abs(signed)
+            cycle_absolute[j] += work
+            cycle_peak[j] = larger(cycle_peak[j], top)
 
 
 _cycle_serial, _cycle_parallel = serial_and_parallel(_cycle, cache=True, nogil=True, error_model="numpy")
@@ -322,7 +320,7 @@ class CycleCriteria:
     Attributes
     ----------
     move_work_j : ndarray, shape (N, M, k, n)
-        Signed work of every joint in every move [J].
+        Signed work of every joint in every move [J] (no bases, shape (0, M, k, n), unless kept).
     joint_energy_j : ndarray, shape (N, k, n)
         Per-joint energy of the cycle: the sum of the moves' |signed work|, or their absolute
         work (``absolute_energy``) [J].
@@ -361,6 +359,7 @@ def cycle_criteria(
     scores: Scoring,
     reason: NDArray[np.int64],
     choose: bool = True,
+    keep_moves: bool = True,
 ) -> CycleCriteria:
     """The cycle's figures at many bases, scored, and the configuration each base keeps: one
     compiled call.
@@ -387,6 +386,9 @@ def cycle_criteria(
     choose : bool
         Whether to choose each base's configuration (:func:`~.choice.choose_configuration`) now:
         not when a later check (the cell's) may still rule some out.
+    keep_moves : bool
+        Whether to keep every move's signed work (``move_work_j``); without it (a search's cost
+        alone) nothing the size of the cycle is held, whatever its number of moves.
 
     Returns
     -------
@@ -395,7 +397,7 @@ def cycle_criteria(
     ends = np.ascontiguousarray(ends, dtype=float)
     n_bases, k, n_points, n = ends.shape
     n_moves = n_points // 2
-    move_work = np.empty((n_bases, n_moves, k, n))
+    move_work = np.empty((n_bases if keep_moves else 0, n_moves, k, n))
     joint_energy, absolute, peak, peak_rate = (np.empty((n_bases, k, n)) for _ in range(4))
     figures = np.empty((n_bases, k, len(FIGURES)))
     choice = np.zeros(n_bases, dtype=np.intp)
@@ -425,6 +427,7 @@ def cycle_criteria(
         block_size,
         scores,
         choose,
+        keep_moves,
         reason,
         move_work,
         joint_energy,
