@@ -31,6 +31,10 @@ from .quadrature import ELEMENT_BLOCK, RuleArrays, criteria_workspace, element_c
 from .scores import FIGURES, Scoring, larger, score_all
 from .trajectories import along_path
 
+#: How many times :data:`~.dynamics.PARALLEL_SAMPLES` a whole cycle's samples must be for a batch
+#: too small per move to take every thread anyway (one base on a cycle of thousands of moves).
+LONG_CYCLE = 256
+
 
 @numba.njit(cache=True, nogil=True)
 def _all_finite(ends: FloatArray) -> bool:
@@ -116,7 +120,8 @@ def _cycle(
     samples = s.shape[1]
     n_nodes = samples // n_pieces
     n_elements = n_bases * k
-    for block in numba.prange((n_elements + block_size - 1) // block_size):
+    n_blocks = (n_elements + block_size - 1) // block_size
+    for block in numba.prange(n_blocks):
         # one element's samples and workspace, reused by the block's elements and moves
         q = np.empty((samples, n))
         qd = np.empty((samples, n))
@@ -128,7 +133,9 @@ def _cycle(
         work = np.empty(n)
         dynamics = rnea_workspace(mass.shape[1])
         criteria = criteria_workspace(rule)
-        for element in range(block * block_size, min((block + 1) * block_size, n_elements)):
+        # a block's elements are spread over the batch: the threads take the blocks in contiguous
+        # runs, and a batch's work is not (configurations out of reach are skipped at once)
+        for element in range(block, n_elements, n_blocks):
             b, c = element // k, element % k
             _peak_rates(ends[b, c], duration_s, rate_factor, peak_rate[b, c])
             if source[b] != b:
@@ -402,14 +409,16 @@ def cycle_criteria(
     figures = np.empty((n_bases, k, len(FIGURES)))
     choice = np.zeros(n_bases, dtype=np.intp)
     any_feasible = np.zeros(n_bases, dtype=np.bool_)
-    # threads only for a batch whose every move has many samples: woken for a search's step of a
-    # few bases, they would cost more than they save and go on spinning after it
+    # threads when one move of the batch has as many samples as the RNEA kernel takes threads
+    # for, or the whole cycle many times that: woken for a search's step of a few bases, they
+    # would save less than they cost (GNU OpenMP's threads spin for about a millisecond after)
     elements = n_bases * k
-    parallel = spread(elements * cycle.s.shape[1], PARALLEL_SAMPLES)
+    per_move = elements * cycle.s.shape[1]
+    parallel = spread(max(per_move, per_move * n_moves // LONG_CYCLE), PARALLEL_SAMPLES)
     kernel: Callable[..., None] = _cycle_parallel if parallel else _cycle_serial
     # (base, configuration) elements share a workspace in blocks; smaller blocks on many threads,
     # so that every thread has some
-    block_size = max(1, min(ELEMENT_BLOCK, elements // (4 * thread_count()))) if parallel else ELEMENT_BLOCK
+    block_size = max(1, min(ELEMENT_BLOCK, elements // (16 * thread_count()))) if parallel else ELEMENT_BLOCK
     kernel(
         ends,
         np.ascontiguousarray(source, dtype=np.int64),
