@@ -1,16 +1,18 @@
 """A whole cycle at many bases, fused: joint paths -> inverse dynamics -> work and peaks -> the
-cycle's sums, in one compiled call per chunk of bases.
+cycle's sums -> costs, rated limits and the configuration each base keeps, in one compiled call
+per chunk of bases.
 
-Per (base, configuration) the kernel takes the joint positions at every move's start and goal,
-and for each move in turn samples its rest-to-rest path at the quadrature nodes, runs the recursive
-Newton–Euler pass with the move's payload and integrates the result; the moves' figures are summed
-over the cycle as they come. Everything lives in a few hundred floats of the element's own: no
-array of the chunk's trajectories, torques or per-piece figures is made, and no numpy step runs
-between the moves. The pieces are the compiled functions the other kernels use
-(:func:`~baseplace.kernels.trajectories.along_path`,
+Per (base, configuration) the kernel takes the joint positions at every move's start and goal
+(from the IK, which runs before it), and for each move in turn samples its rest-to-rest path at
+the quadrature nodes, runs the recursive Newton–Euler pass with the move's payload and integrates
+the result; the moves' figures are summed over the cycle as they come. Everything lives in a few
+hundred floats of the element's own: no array of the chunk's trajectories, torques or per-piece
+figures is made, and no numpy step runs between the moves. Then every configuration is scored and
+each base's configuration chosen (:mod:`~.scores`). The pieces are the compiled functions the
+other kernels use (:func:`~baseplace.kernels.trajectories.along_path_of_element`,
 :func:`~baseplace.kernels.dynamics.rnea_block`,
-:func:`~baseplace.kernels.quadrature.element_criteria`), so each formula keeps one home; the
-definitions of the figures are in docs/conventions.md.
+:func:`~baseplace.kernels.quadrature.element_criteria`, the rules of :mod:`~.choice`), so each
+formula keeps one home; the definitions of the figures are in docs/conventions.md.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from .compiled import serial_and_parallel, spread, thread_count
 from .dynamics import PARALLEL_SAMPLES, add_armature, rnea_arrays, rnea_block, rnea_workspace
 from .quadrature import ELEMENT_BLOCK, RuleArrays, criteria_workspace, element_criteria
 from .scores import FIGURES, Scoring, larger, score_all
-from .trajectories import along_path
+from .trajectories import along_path_of_element
 
 #: How many times :data:`~.dynamics.PARALLEL_SAMPLES` a whole cycle's samples must be for a batch
 #: too small per move to take every thread anyway (one base on a cycle of thousands of moves).
@@ -54,25 +56,6 @@ def _peak_rates(ends: FloatArray, duration_s: FloatArray, rate_factor: float, ou
         for j in range(ends.shape[1]):
             rate = abs(ends[2 * m + 1, j] - ends[2 * m, j]) * rate_factor / duration_s[m]
             out[j] = rate if m == 0 else larger(out[j], rate)
-
-
-@numba.njit(cache=True, nogil=True)
-def _sample_move(
-    start: FloatArray,
-    goal: FloatArray,
-    s: FloatArray,
-    ds: FloatArray,
-    dds: FloatArray,
-    q: FloatArray,
-    qd: FloatArray,
-    qdd: FloatArray,
-) -> None:
-    """Joint positions, rates and accelerations (T, n) of the move from ``start`` to ``goal`` (n,)
-    at the samples ``s, ds, dds`` (T,) of its normalised path."""
-    for j in range(start.shape[0]):
-        delta = goal[j] - start[j]
-        for t in range(s.shape[0]):
-            q[t, j], qd[t, j], qdd[t, j] = along_path(start[j], delta, s[t], ds[t], dds[t])
 
 
 def _cycle(
@@ -150,7 +133,7 @@ def _cycle(
                 continue
             for m in range(n_moves):
                 path, chain = path_of_move[m], chain_of_move[m]
-                _sample_move(
+                along_path_of_element(
                     ends[b, c, 2 * m], ends[b, c, 2 * m + 1], s[path], ds[path], dds[path], q, qd, qdd
                 )
                 bodies = loaded[chain]

@@ -170,6 +170,25 @@ def along_path(start: float, delta: float, s: float, ds: float, dds: float) -> t
 
 
 @numba.njit(cache=True, nogil=True)
+def along_path_of_element(
+    start: FloatArray,
+    goal: FloatArray,
+    s: FloatArray,
+    ds: FloatArray,
+    dds: FloatArray,
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+) -> None:
+    """Joint positions, rates and accelerations (T, n) of one move from ``start`` to ``goal``
+    (n,) at the samples ``s, ds, dds`` (T,) of its normalised path, into ``q, qd, qdd``."""
+    for j in range(start.shape[0]):
+        delta = goal[j] - start[j]
+        for t in range(s.shape[0]):
+            q[t, j], qd[t, j], qdd[t, j] = along_path(start[j], delta, s[t], ds[t], dds[t])
+
+
+@numba.njit(cache=True, nogil=True)
 def _along_path(
     start: FloatArray,
     goal: FloatArray,
@@ -180,10 +199,7 @@ def _along_path(
     qd: FloatArray,
     qdd: FloatArray,
 ) -> None:
-    """``q = start + (goal - start) s``, ``qd = (goal - start) ds``, ``qdd = (goal - start) dds``
-    for every batch element (B, n) at every sample (m,), into (B, m, n)."""
+    """:func:`along_path_of_element` of every batch element (B, n) at every sample (m,), into
+    (B, m, n)."""
     for b in range(start.shape[0]):
-        for t in range(s.shape[0]):
-            for j in range(start.shape[1]):
-                delta = goal[b, j] - start[b, j]
-                q[b, t, j], qd[b, t, j], qdd[b, t, j] = along_path(start[b, j], delta, s[t], ds[t], dds[t])
+        along_path_of_element(start[b], goal[b], s, ds, dds, q[b], qd[b], qdd[b])
