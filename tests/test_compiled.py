@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 
 import baseplace as bp
-from baseplace import evaluate
+from baseplace import evaluate, study
+from baseplace.io.taskfile import load_task_file
 from baseplace.kernels import compiled, cycle, dynamics, ik_levenberg, ik_spherical, ik_ur, quadrature
 from baseplace.model.ik_numeric import NumericIK
 
@@ -67,6 +68,37 @@ def test_a_cached_serial_kernel_does_not_stand_in_for_the_parallel_one(tmp_path:
     assert run(10) == "no threads"  # compiles and caches the serial kernel only
     assert run(dynamics.PARALLEL_SAMPLES) == "threads"  # must compile its own, not load the serial one
     assert run(dynamics.PARALLEL_SAMPLES) == "threads"  # and load its own from the cache
+
+
+def _count_parallel_calls(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """Wrap every parallel copy of a kernel in baseplace: the names of those called, in order."""
+    called: list[str] = []
+    for name, module in list(sys.modules.items()):
+        if not name.startswith("baseplace.kernels."):
+            continue
+        for attribute, value in list(vars(module).items()):
+            if attribute.endswith("_parallel") and hasattr(value, "py_func"):
+
+                def counted(*args: object, _kernel: object = value, _name: str = attribute) -> object:
+                    called.append(_name)
+                    return _kernel(*args)  # type: ignore[operator]
+
+                monkeypatch.setattr(module, attribute, counted)
+    return called
+
+
+@pytest.mark.parametrize("example", ["example3.yaml", "ur5e_palletizing.yaml", "example1.yaml"])
+def test_a_search_of_small_steps_wakes_no_threads_and_a_sweep_does(
+    monkeypatch: pytest.MonkeyPatch, example: str
+) -> None:
+    # woken for a step of a few bases, the threads would cost more than they save and spin on
+    problem = load_task_file(Path(bp.__file__).parent / "examples" / example).problem
+    monkeypatch.setattr(compiled, "thread_count", lambda: 2)
+    called = _count_parallel_calls(monkeypatch)
+    study.run_method(problem, "pacs", seed=0, budget=60)  # steps of the paper's 5 ants
+    assert called == []
+    problem.evaluate(study.sample_bases(problem.space, 3000))  # the last chunk takes both threads
+    assert "_cycle_parallel" in called
 
 
 def test_map_on_threads_keeps_the_order_of_its_items(monkeypatch: pytest.MonkeyPatch) -> None:
