@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from baseplace.kernels.chain import PRISMATIC, Chain
+from baseplace.kernels.reasons import Reason
 
 
 def example_robot_data(relative: str) -> Path:
@@ -125,3 +126,34 @@ class PinUrdf:
             pin.framesForwardKinematics(self.model, self.data, config)
             out[index] = self.data.oMf[self.frame].homogeneous
         return out
+
+
+def choice_by_numpy(masked, reason, speed_excess, torque_excess):
+    """The configuration each base keeps, and whether any is feasible, by the rule written out in
+    numpy (as the evaluator had it before the compiled choice): the cheapest feasible one, else the
+    one that got furthest through the checks and, among those stopped by a rated limit, misses it
+    by the least."""
+    cheapest = np.argmin(masked, axis=1)
+    any_ok = (reason == Reason.FEASIBLE).any(axis=1)
+    stage = np.where(reason == Reason.NOT_FINITE, -1, reason)
+    furthest = stage == stage.max(axis=1)[:, None]
+    excess = np.where(
+        reason == Reason.VELOCITY_LIMIT,
+        speed_excess,
+        np.where(reason == Reason.TORQUE_LIMIT, torque_excess, 0.0),
+    )
+    closest = np.argmin(np.where(furthest, np.nan_to_num(excess, nan=np.inf), np.inf), axis=1)
+    return np.where(any_ok, cheapest, closest), any_ok
+
+
+def reasons_by_numpy(reason, speed_excess, torque_excess, cost, index_ed, pacs_t):
+    """The reasons after the rated limits and the criteria's finiteness, in their order, and the
+    cost masked to inf where a configuration is not feasible, by the rule written out in numpy."""
+    expected = reason.copy()
+    for failed, code in (
+        (speed_excess > 1, Reason.VELOCITY_LIMIT),
+        (torque_excess > 1, Reason.TORQUE_LIMIT),
+        (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), Reason.NOT_FINITE),
+    ):
+        expected = np.where((expected == Reason.FEASIBLE) & failed, int(code), expected)
+    return expected, np.where(expected == Reason.FEASIBLE, cost, np.inf)

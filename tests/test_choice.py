@@ -6,25 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import choice_by_numpy, reasons_by_numpy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from baseplace.kernels.choice import choose_configurations, most_basic_failures, rated_limit_reasons
+from baseplace.kernels.choice import choose_configurations, most_basic_failures, rated_limit_reason
 from baseplace.kernels.reasons import Reason
-
-
-def choice_by_numpy(masked, reason, speed_excess, torque_excess):
-    cheapest = np.argmin(masked, axis=1)
-    any_ok = (reason == Reason.FEASIBLE).any(axis=1)
-    stage = np.where(reason == Reason.NOT_FINITE, -1, reason)
-    furthest = stage == stage.max(axis=1)[:, None]
-    excess = np.where(
-        reason == Reason.VELOCITY_LIMIT,
-        speed_excess,
-        np.where(reason == Reason.TORQUE_LIMIT, torque_excess, 0.0),
-    )
-    closest = np.argmin(np.where(furthest, np.nan_to_num(excess, nan=np.inf), np.inf), axis=1)
-    return np.where(any_ok, cheapest, closest), any_ok
 
 
 def _codes(data, size: int) -> np.ndarray:
@@ -88,17 +75,19 @@ def test_rated_limits_and_non_finite_criteria_are_checked_in_order(n_bases, k, d
         np.array(data.draw(st.lists(_value, min_size=reason.size, max_size=reason.size))).reshape(shape)
         for _ in range(5)
     )
-    expected = reason.copy()
-    for failed, code in (
-        (speed > 1, Reason.VELOCITY_LIMIT),
-        (torque > 1, Reason.TORQUE_LIMIT),
-        (~(np.isfinite(cost) & np.isfinite(index_ed) & np.isfinite(pacs_t)), Reason.NOT_FINITE),
-    ):
-        expected = np.where((expected == Reason.FEASIBLE) & failed, int(code), expected)
-    got, masked = reason.copy(), np.empty(shape)
-    rated_limit_reasons(got, speed, torque, cost, index_ed, pacs_t, masked)
+    expected, _ = reasons_by_numpy(reason, speed, torque, cost, index_ed, pacs_t)
+    got = np.array(
+        [
+            [
+                rated_limit_reason(
+                    reason[b, c], speed[b, c], torque[b, c], cost[b, c], index_ed[b, c], pacs_t[b, c]
+                )
+                for c in range(k)
+            ]
+            for b in range(n_bases)
+        ]
+    )
     np.testing.assert_array_equal(got, expected)
-    np.testing.assert_array_equal(masked, np.where(expected == Reason.FEASIBLE, cost, np.inf))
 
 
 @pytest.mark.parametrize(

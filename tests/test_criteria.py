@@ -10,7 +10,7 @@ from scipy.integrate import trapezoid
 
 from baseplace import Criterion, Move, Task, load_robot
 from baseplace.evaluate import evaluate
-from baseplace.kernels.costs import energy_and_index
+from baseplace.kernels import scores
 from baseplace.kernels.criteria import joint_criteria, piece_times
 from baseplace.kernels.quadrature import chebyshev_rule
 from baseplace.kernels.trajectories import (
@@ -130,7 +130,13 @@ def test_evaluator_work_energy_identity_on_a_task() -> None:
 
 
 def test_energy_and_index_definitions() -> None:
-    energy, index = energy_and_index(np.array([3.0, 4.0, 12.0]))
-    assert energy == 19.0 and index == 13.0
+    # E_t = sum of the energy joints' energies, index-ed their Euclidean norm (joint 4 not counted)
+    scoring = scores.scoring((0, 1, 2), 1, "index-ed", 1.0, np.full(4, np.inf), np.full(4, np.inf))
+    figures = np.empty(len(scores.FIGURES))
+    joint_energy, peak = np.array([3.0, 4.0, 12.0, 7.0]), np.array([1.0, 5.0, 1.0, 1.0])
+    assert scores.score(joint_energy, peak, np.zeros(4), 0, scoring, figures) == 0
+    named = dict(zip(scores.FIGURES, figures, strict=True))
+    assert named["energy_j"] == 19.0 and named["index_ed"] == 13.0 and named["cost"] == 13.0
+    assert named["critic_torque_nm"] == 5.0 and named["pacs_t"] == 95.0
     crit = Criterion("absolute-work")
     assert crit.energy == "absolute"

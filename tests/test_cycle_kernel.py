@@ -1,19 +1,19 @@
 """The fused cycle kernel (every move's path -> RNEA -> criteria, the cycle's sums, the scores and
-the configuration choice, per base) equals the separate pieces composed, each of which is checked
-against its own reference (Pinocchio for the dynamics, dense quadrature for the criteria, the
-numpy rules for the reasons and the choice)."""
+the configuration choice, per base) against the separate pieces composed, each of which is
+checked against its own reference (Pinocchio for the RNEA, dense quadrature for the criteria),
+and its scores, reasons and choice against the rules written out in numpy."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import choice_by_numpy, reasons_by_numpy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import baseplace as bp
 from baseplace.kernels import compiled, cycle, scores
-from baseplace.kernels.choice import choose_configurations, rated_limit_reasons
-from baseplace.kernels.costs import COST_FIGURE, energy_and_index, pacs_t_cost
+from baseplace.kernels.costs import COST_FIGURE, pacs_t_cost
 from baseplace.kernels.criteria import joint_criteria, piece_times
 from baseplace.kernels.quadrature import ChebyshevRule, chebyshev_rule
 from baseplace.kernels.reasons import Reason
@@ -101,13 +101,21 @@ def _composed(robot: bp.RobotModel, profile: str, ends: np.ndarray) -> dict[str,
 
 @pytest.mark.parametrize("name", ["paper-arm", "puma560", "ur5e"])
 @pytest.mark.parametrize("profile", ["cubic", "quintic", "trapezoidal"])
-def test_the_cycle_kernel_equals_the_kernels_composed(name: str, profile: str) -> None:
+def test_the_cycle_kernel_equals_the_kernels_composed(
+    monkeypatch: pytest.MonkeyPatch, name: str, profile: str
+) -> None:
     robot = bp.load_robot(name)  # the Puma carries motor armature
     ends = _random_ends(robot, 80, 2, seed=7)  # 160 elements: the parallel kernel
     expected = _composed(robot, profile, ends)
-    for rows in (slice(None), slice(0, 2)):  # the parallel and the serial kernel
+    ran: list[str] = []
+    for copy in ("_cycle_serial", "_cycle_parallel"):
+        kernel = getattr(cycle, copy)
+        monkeypatch.setattr(cycle, copy, lambda *a, _k=kernel, _c=copy: (ran.append(_c), _k(*a))[1])
+    for rows, copy in ((slice(None), "_cycle_parallel"), (slice(0, 2), "_cycle_serial")):
         for absolute_energy in (False, True):
+            ran.clear()
             got = _run(robot, profile, ends[rows], absolute_energy=absolute_energy)
+            assert ran == [copy]
             for field in ("move_work_j", "absolute_work_j", "peak_torque_nm", "peak_rate"):
                 np.testing.assert_allclose(
                     getattr(got, field), expected[field][rows], rtol=1e-12, atol=1e-10, err_msg=field
@@ -190,18 +198,15 @@ def _numpy_scores(
 ) -> dict[str, np.ndarray]:
     """The scores as the numpy rules give them: costs.py, Criterion.cost, the choice's kernels."""
     criterion = bp.Criterion(kind, gamma=gamma, energy="absolute" if kind == "absolute-work" else None)
-    energy, index_ed = energy_and_index(joint_energy[..., [0, 1, 2]])
+    chosen = joint_energy[..., [0, 1, 2]]
+    energy, index_ed = chosen.sum(axis=-1), np.sqrt((chosen**2).sum(axis=-1))
     critic = peak[..., 1]
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         pacs_t = pacs_t_cost(energy, critic, gamma)
         cost = criterion.cost(index_ed, energy, critic)
         speed, torque = (peak_rate / limits[0]).max(-1), (peak / limits[1]).max(-1)
-    reason = reason.copy()
-    masked = np.empty(reason.shape)
-    rated_limit_reasons(reason, speed, torque, cost, index_ed, pacs_t, masked)
-    choice = np.empty(len(reason), dtype=np.intp)
-    any_ok = np.empty(len(reason), dtype=np.bool_)
-    choose_configurations(masked, reason, speed, torque, choice, any_ok)
+    reason, masked = reasons_by_numpy(reason, speed, torque, cost, index_ed, pacs_t)
+    choice, any_ok = choice_by_numpy(masked, reason, speed, torque)
     return {
         "index_ed": index_ed,
         "energy_j": energy,
@@ -250,7 +255,10 @@ def test_the_kernel_scores_as_the_numpy_rules_do(seed: int, kind: str, gamma: fl
     any_ok = np.empty(n_bases, dtype=np.bool_)
     scores.score_all(joint_energy, peak, peak_rate, scoring, True, got_reason, figures, choice, any_ok)
     for i, name in enumerate(scores.FIGURES):
-        np.testing.assert_array_equal(figures[..., i], expected[name], err_msg=name)
+        if gamma in (-1.0, 0.0, 0.5, 1.0, 2.0) or name not in ("pacs_t", "cost", "masked_cost"):
+            np.testing.assert_array_equal(figures[..., i], expected[name], err_msg=name)
+        else:  # libm's pow here, numpy's own (vectorised on some CPUs) there: the last bit may differ
+            np.testing.assert_allclose(figures[..., i], expected[name], rtol=4e-16, atol=0, err_msg=name)
     np.testing.assert_array_equal(got_reason, expected["reason"])
     np.testing.assert_array_equal(choice, expected["choice"])
     np.testing.assert_array_equal(any_ok, expected["any_ok"])

@@ -181,12 +181,14 @@ class _Setup:
             paths.append((samples.s, samples.rate, samples.acceleration, np.diff(cuts)))
         payloads = [task.payload_kg if m.payload_kg is None else m.payload_kg for m in task.moves]
         distinct = sorted(set(payloads))
+        path_of = {d: i for i, d in enumerate(durations)}
+        chain_of = {p: i for i, p in enumerate(distinct)}
         return cycle_arrays(
             self.durations_s,
             paths,
-            [durations.index(m.duration_s) for m in task.moves],
+            [path_of[m.duration_s] for m in task.moves],
             [self.robot.with_payload(p).chain for p in distinct],
-            [distinct.index(p) for p in payloads],
+            [chain_of[p] for p in payloads],
             peak_rate_factor(profile),
         )
 
@@ -261,7 +263,7 @@ class _Setup:
         on_zone = pedestal >= 0
         ends[on_zone] = np.nan  # no dynamics for a base that cannot stand there
         reason = np.where(on_zone[:, None], _FOOTPRINT, reason)
-        q_start = ends[:, :, 0::2]  # (N, k, M, n) views
+        q_start = ends[:, :, 0::2]  # (N, k, M, n), a view of the starts
         delta = ends[:, :, 1::2] - q_start
         if self.any_unlimited:
             delta = np.where(robot.unlimited, wrap_angle(delta), delta)  # unlimited joints: short way

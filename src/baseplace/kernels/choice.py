@@ -56,33 +56,6 @@ def rated_limit_reason(
 
 
 @numba.njit(cache=True, nogil=True)
-def rated_limit_reasons(
-    reason: NDArray[np.int64],
-    speed_excess: FloatArray,
-    torque_excess: FloatArray,
-    cost: FloatArray,
-    index_ed: FloatArray,
-    pacs_t: FloatArray,
-    masked_cost: FloatArray,
-) -> None:
-    """:func:`rated_limit_reason` in place on every configuration's ``reason`` (N, k);
-    ``masked_cost`` (N, k) receives the cost where the configuration stays feasible, ``inf``
-    elsewhere."""
-    for b in range(reason.shape[0]):
-        for c in range(reason.shape[1]):
-            code = rated_limit_reason(
-                reason[b, c],
-                speed_excess[b, c],
-                torque_excess[b, c],
-                cost[b, c],
-                index_ed[b, c],
-                pacs_t[b, c],
-            )
-            reason[b, c] = code
-            masked_cost[b, c] = cost[b, c] if code == _FEASIBLE else math.inf
-
-
-@numba.njit(cache=True, nogil=True)
 def _first_smallest(values: FloatArray) -> int:
     """``np.argmin`` of a row: the first smallest value, or the first NaN if there is one."""
     best = 0

@@ -1,5 +1,7 @@
-"""The criteria's costs from per-joint figures (definitions in docs/conventions.md): plain numpy,
-with nothing to compile, so that the task model loads without numba."""
+"""Which figure each criterion's cost is, and the PACS-T cost (definitions in docs/conventions.md):
+plain numpy, with nothing to compile, so that the task model loads without numba. The evaluator
+computes a configuration's figures in compiled code (:mod:`baseplace.kernels.scores`), from the
+same table and with the same bits."""
 
 from __future__ import annotations
 
@@ -13,12 +15,6 @@ from .chain import FloatArray
 #: <baseplace.model.task.Criterion.cost>` and the compiled cycle kernel both read.
 COST_FIGURE = {"index-ed": 0, "energy": 1, "pacs-t": 3, "absolute-work": 1, "peak-torque": 2}
 PACS_T_FIGURE = 3
-
-
-def energy_and_index(joint_energy_j: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """``E_t = sum_i E_i`` and ``index-ed = sqrt(sum_i E_i^2)`` over the last axis (energies >= 0)."""
-    e = np.asarray(joint_energy_j, dtype=float)
-    return e.sum(axis=-1), np.sqrt((e**2).sum(axis=-1))
 
 
 def pacs_t_cost(energy_j: ArrayLike, critic_torque_nm: ArrayLike, gamma: float) -> FloatArray:

@@ -5,11 +5,12 @@ per chunk of bases.
 Per (base, configuration) the kernel takes the joint positions at every move's start and goal
 (from the IK, which runs before it), and for each move in turn samples its rest-to-rest path at
 the quadrature nodes, runs the recursive Newton–Euler pass with the move's payload and integrates
-the result; the moves' figures are summed over the cycle as they come. Everything lives in a few
-hundred floats of the element's own: no array of the chunk's trajectories, torques or per-piece
-figures is made, and no numpy step runs between the moves. Then every configuration is scored and
-each base's configuration chosen (:mod:`~.scores`). The pieces are the compiled functions the
-other kernels use (:func:`~baseplace.kernels.trajectories.along_path_of_element`,
+the result; the moves' figures are summed over the cycle as they come. Everything lives in the
+element's own samples and workspace (a few thousand floats at most): no array of the chunk's
+trajectories, torques or per-piece figures is made, and no numpy step runs between the moves.
+Then every configuration is scored and each base's configuration chosen (:mod:`~.scores`). The
+pieces are the compiled functions the other kernels use
+(:func:`~baseplace.kernels.trajectories.along_path_of_element`,
 :func:`~baseplace.kernels.dynamics.rnea_block`,
 :func:`~baseplace.kernels.quadrature.element_criteria`, the rules of :mod:`~.choice`), so each
 formula keeps one home; the definitions of the figures are in docs/conventions.md.
@@ -34,7 +35,8 @@ from .scores import FIGURES, Scoring, larger, score_all
 from .trajectories import along_path_of_element
 
 #: How many times :data:`~.dynamics.PARALLEL_SAMPLES` a whole cycle's samples must be for a batch
-#: too small per move to take every thread anyway (one base on a cycle of thousands of moves).
+#: too small per move to take every thread anyway (25 bases of the paper's arm on a cycle of 2,000
+#: moves, or one base on a cycle of some 8,000).
 LONG_CYCLE = 256
 
 
@@ -387,6 +389,11 @@ def cycle_criteria(
     ends = np.ascontiguousarray(ends, dtype=float)
     n_bases, k, n_points, n = ends.shape
     n_moves = n_points // 2
+    source = np.ascontiguousarray(source, dtype=np.int64)
+    # the kernel copies a shared base's dynamics from its source after computing the sources'
+    earlier = (source >= 0) & (source <= np.arange(n_bases))
+    if source.shape != (n_bases,) or not earlier.all() or np.any(source[source] != source):
+        raise ValueError("source: each base's must be itself or an earlier base that is its own source")
     move_work = np.empty((n_bases if keep_moves else 0, n_moves, k, n))
     joint_energy, absolute, peak, peak_rate = (np.empty((n_bases, k, n)) for _ in range(4))
     figures = np.empty((n_bases, k, len(FIGURES)))
@@ -404,7 +411,7 @@ def cycle_criteria(
     block_size = max(1, min(ELEMENT_BLOCK, elements // (16 * thread_count()))) if parallel else ELEMENT_BLOCK
     kernel(
         ends,
-        np.ascontiguousarray(source, dtype=np.int64),
+        source,
         cycle.duration_s,
         cycle.path_of_move,
         cycle.chain_of_move,

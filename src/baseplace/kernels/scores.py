@@ -45,8 +45,10 @@ def larger(a: float, b: float) -> float:
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _power(x: float, exponent: float) -> float:
-    """``x ** exponent`` with the same bits as numpy's power of an array by a number, which takes
-    a square, a square root, a reciprocal or a copy for the exponents 2, 0.5, -1 and 1."""
+    """``x ** exponent`` as numpy's power of an array by a number computes it: a square, a square
+    root, a reciprocal, a copy or one for the exponents 2, 0.5, -1, 1 and 0, else libm's ``pow``
+    (which numpy calls too, unless it vectorises ``pow`` on the CPU: there the last bit may
+    differ)."""
     if exponent == 2.0:
         return x * x
     if exponent == 0.5:
@@ -70,7 +72,7 @@ def _excess(values: FloatArray, limits: FloatArray) -> float:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _score(
+def score(
     joint_energy: FloatArray,
     peak: FloatArray,
     peak_rate: FloatArray,
@@ -111,13 +113,13 @@ def score_all(
     choice: NDArray[np.intp],
     any_feasible: NDArray[np.bool_],
 ) -> None:
-    """:func:`_score` of every (base, configuration), ``reason`` (N, k) in place and figures
+    """:func:`score` of every (base, configuration), ``reason`` (N, k) in place and figures
     (N, k, 8), then (``choose``) the configuration each base keeps."""
     n_bases, k = reason.shape
     key = np.empty(k)
     for b in range(n_bases):
         for c in range(k):
-            reason[b, c] = _score(
+            reason[b, c] = score(
                 joint_energy[b, c], peak[b, c], peak_rate[b, c], reason[b, c], scoring, figures[b, c]
             )
         if choose:

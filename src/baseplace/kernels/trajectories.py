@@ -90,7 +90,6 @@ class PathSamples:
     s: FloatArray
     rate: FloatArray
     acceleration: FloatArray
-    n_pieces: int
 
 
 def path_samples(profile: str, duration_s: float, piece_nodes: FloatArray) -> PathSamples:
@@ -103,7 +102,6 @@ def path_samples(profile: str, duration_s: float, piece_nodes: FloatArray) -> Pa
         s=np.ascontiguousarray(s, dtype=float),
         rate=np.ascontiguousarray(ds / duration_s, dtype=float),
         acceleration=np.ascontiguousarray(dds / duration_s**2, dtype=float),
-        n_pieces=n_pieces,
     )
 
 
