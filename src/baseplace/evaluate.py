@@ -39,7 +39,8 @@ from .model.task import Criterion, Task
 #: nodes): 2,048 bases of the paper's arm (4 configurations, 33 nodes of a cubic). A chunk is what
 #: one thread takes at a time and what the yaw symmetry shares dynamics within; the compiled cycle
 #: kernel holds no trajectory of it, only each element's own samples, so its arrays are the joint
-#: ends and the moves' works, (N, k, 2M, n) and (N, M, k, n).
+#: ends (N, k, 2M, n) and, for a full evaluation (not a search's costs), the moves' works
+#: (N, M, k, n).
 CHUNK_SAMPLES = 270_336
 
 

@@ -22,7 +22,8 @@ _FEASIBLE = int(Reason.FEASIBLE)
 #: figure (:data:`~.costs.COST_FIGURE`), the PACS-T exponent, and the rated speeds and torques (n,).
 Scoring = tuple[NDArray[np.int64], int, int, float, FloatArray, FloatArray]
 
-#: The figures of a configuration the kernel returns, in order, (N, k, 8).
+#: The figures of a configuration the kernel returns, in order, (N, k, 8); the first four are
+#: in the order of the positions :data:`~.costs.COST_FIGURE` gives (the cost is one of them).
 FIGURES = (
     "index_ed",
     "energy_j",
